@@ -1,0 +1,142 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <ostream>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include <atmolut/accuracy.h>
+#include <atmolut/error.h>
+#include <atmolut/methods.h>
+
+#include "commands.h"
+
+namespace atmolut::cli {
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// View rays as `query` takes them: cameras biased to low altitudes, any view direction, suns
+// from the zenith to below the horizon, a quarter of the rays cut to a segment.
+std::vector<AirSegment> bench_rays(const AtmosphereParams& p, int count) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double deg = std::numbers::pi / 180.0;
+  std::vector<AirSegment> rays;
+  while (static_cast<int>(rays.size()) < count) {
+    const double a = u(rng);
+    const double altitude = p.thickness() * a * a;
+    const double view = std::acos(2.0 * u(rng) - 1.0);
+    const double sun = (95.0 * u(rng)) * deg;
+    const double distance = rays.size() % 4 == 1 ? std::exp(u(rng) * std::log(1e6)) : -1.0;
+    const ViewRay ray = view_ray_from_angles(p.bottom_radius, altitude, view, sun, 2.0 * std::numbers::pi * u(rng), distance);
+    const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+    if (seg.in_air) rays.push_back(seg);
+  }
+  return rays;
+}
+
+}  // namespace
+
+void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostream& out) {
+  if (o.rays < 10 || o.repeats < 1) throw Error("bench: --rays must be >= 10 and --repeats >= 1");
+  std::ostringstream report;
+  char line[512];
+
+  // ---- bake time of the optical-depth LUT, 256 x 64 and the default size, 1 and 2 threads
+  report << "## Optical-depth LUT bake (median of " << std::max(o.repeats, 5) << ")\n\n"
+         << "| size (mu x r) | threads | bake ms | speed-up |\n|---|---|---|---|\n";
+  for (auto [nmu, nr] : {std::pair{256, 64}, std::pair{params.luts.transmittance_mu, params.luts.transmittance_r}}) {
+    AtmosphereParams p = params;
+    p.luts.transmittance_mu = nmu;
+    p.luts.transmittance_r = nr;
+    double one_thread = 0.0;
+    for (int threads : {1, 2}) {
+      std::vector<double> times;
+      for (int k = 0; k < std::max(o.repeats, 5); ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const OpticalDepthLut lut = bake_optical_depth_lut(p, BakeOptions{threads, {}});
+        times.push_back(seconds_since(t0) * 1e3);
+      }
+      const double ms = median(times);
+      if (threads == 1) one_thread = ms;
+      std::snprintf(line, sizeof line, "| %d x %d | %d | %.1f | %.2f |\n", nmu, nr, threads, ms, one_thread / ms);
+      report << line;
+    }
+  }
+
+  // ---- speed versus error, one thread, all methods on the same rays in one run
+  const std::vector<AirSegment> rays = bench_rays(params, o.rays);
+  const LutSet luts = bake(params);
+  const ErrorSummary od = measure_transmittance_error(luts, optical_depth_test_rays(params, 4000, 7));
+  std::vector<RadianceTransmittance> reference(rays.size());
+  std::vector<double> ref_times;
+  for (int k = 0; k < o.repeats; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < rays.size(); ++i) reference[i] = reference_single_scattering(params, rays[i]);
+    ref_times.push_back(seconds_since(t0) / static_cast<double>(rays.size()));
+  }
+  std::vector<Rgb> ref_radiance;
+  for (const auto& r : reference) ref_radiance.push_back(r.radiance);
+  const Rgb p90 = radiance_p90(ref_radiance);
+
+  report << "\n## Single scattering: time per ray and error against the reference\n\n"
+         << rays.size() << " view rays (cameras from the ground to the top, any view, sun zenith 0-95 deg, "
+         << "a quarter cut to segments of 1 m - 1000 km); one thread; time = median of " << o.repeats
+         << " runs.\nErrors are design.md's measures (radiance relative to max(L_ref, 1e-3 P90)).\n\n"
+         << "| method | samples | ns / ray | radiance p50 | p99 | max | transmittance p50 | p99 | max | non-finite |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const std::string& samples,
+                 const std::function<RadianceTransmittance(const AirSegment&)>& method) {
+    std::vector<RadianceTransmittance> results(rays.size());
+    std::vector<double> times;
+    for (int k = 0; k < o.repeats; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (size_t i = 0; i < rays.size(); ++i) results[i] = method(rays[i]);
+      times.push_back(seconds_since(t0) / static_cast<double>(rays.size()));
+    }
+    std::vector<double> radiance_errors, transmittance_errors;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      radiance_errors.push_back(radiance_error(results[i].radiance, reference[i].radiance, p90));
+      transmittance_errors.push_back(transmittance_error(results[i].transmittance, reference[i].transmittance));
+    }
+    const ErrorSummary re = summarize_errors(radiance_errors), te = summarize_errors(transmittance_errors);
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2e | %.2e | %.2e | %.2e | %.2e | %.2e | %zu |\n",
+                  name.c_str(), samples.c_str(), median(times) * 1e9, re.p50, re.p99, re.max, te.p50, te.p99,
+                  te.max, re.non_finite + te.non_finite);
+    report << line;
+  };
+  row("seed", "30/20", [&](const AirSegment& s) { return seed_single_scattering(params, s, {30, 20}); });
+  row("seed", "120/80", [&](const AirSegment& s) { return seed_single_scattering(params, s, {120, 80}); });
+  for (int n : {8, 16, 30, 64, 128, 256})
+    row("raymarch", std::to_string(n), [&](const AirSegment& s) { return raymarch_single_scattering(luts, s, n); });
+  std::snprintf(line, sizeof line, "| reference | adaptive, rel_tol 1e-10 | %.0f | 0 | 0 | 0 | 0 | 0 | 0 | 0 |\n",
+                median(ref_times) * 1e9);
+  report << line;
+  std::snprintf(line, sizeof line,
+                "\nOptical-depth LUT (%d x %d, log-bilinear) transmittance error on %zu test rays: p50 %.2e, "
+                "p99 %.2e, max %.2e, non-finite %zu.\n",
+                params.luts.transmittance_mu, params.luts.transmittance_r, od.count, od.p50, od.p99, od.max,
+                od.non_finite);
+  report << line;
+  out << report.str();
+  if (o.out_path) {
+    std::ofstream f(*o.out_path);
+    if (!(f << report.str())) throw Error(*o.out_path + ": cannot write the report");
+  }
+}
+
+}  // namespace atmolut::cli

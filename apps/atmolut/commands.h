@@ -1,0 +1,31 @@
+#pragma once
+// The subcommands other than query, each a thin layer over the library.
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include <atmolut/params.h>
+
+namespace atmolut::cli {
+
+struct RenderOptions {
+  std::string out_path = "sky.png";
+  std::string view = "sky";        // sky: fisheye looking up; space: the planet from altitude_m
+  double altitude_m = 0.0;
+  double sun_zenith_deg = 80.0;
+  int size = 256;
+  int in_scatter_samples = 32;
+  double exposure = 10.0;
+  int threads = 0;
+};
+void run_render(const AtmosphereParams& params, const std::optional<std::string>& luts_dir,
+                const RenderOptions& options, std::ostream& log);
+
+struct BenchOptions {
+  int rays = 400;
+  int repeats = 3;
+  std::optional<std::string> out_path;
+};
+void run_bench(const AtmosphereParams& params, const BenchOptions& options, std::ostream& out);
+
+}  // namespace atmolut::cli

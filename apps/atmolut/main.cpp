@@ -1,0 +1,161 @@
+// atmolut: bake, query, render, bench and inspect atmosphere LUTs from the command line.
+// A thin layer over the library: every number comes from atmolut's public API.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <atmolut/accuracy.h>
+#include <atmolut/error.h>
+#include <atmolut/exr.h>
+
+#include "commands.h"
+#include "query.h"
+
+using namespace atmolut;
+
+namespace {
+
+struct ParamsSource {
+  std::string preset_name;
+  std::string config_path;
+  void add_to(CLI::App* cmd) {
+    auto* p = cmd->add_option("--preset", preset_name, "built-in atmosphere: earth (default), seed, mars");
+    auto* c = cmd->add_option("--config", config_path, "atmosphere configuration JSON (design.md)");
+    p->excludes(c);
+  }
+  bool given() const { return !preset_name.empty() || !config_path.empty(); }
+  AtmosphereParams load() const {
+    if (!config_path.empty()) return load_params_file(config_path);
+    return preset(preset_name.empty() ? "earth" : preset_name);
+  }
+};
+
+// Progress on stderr, only once a bake has run for more than 2 s.
+ProgressCallback stderr_progress() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start, last = -1.0](std::string_view stage, double fraction) mutable {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > 2.0 && (fraction - last >= 0.1 || fraction >= 1.0)) {
+      std::fprintf(stderr, "atmolut: baking %.*s %3.0f %%\n", int(stage.size()), stage.data(), 100.0 * fraction);
+      last = fraction;
+    }
+    return true;
+  };
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"atmolut: precomputed atmosphere lookup tables"};
+  app.require_subcommand(1);
+
+  ParamsSource bake_src, query_src, render_src, bench_src;
+  std::string bake_out;
+  int bake_threads = 0, bake_check_rays = 2000;
+  auto* bake_cmd = app.add_subcommand("bake", "bake the LUTs and write them with manifest.json");
+  bake_src.add_to(bake_cmd);
+  bake_cmd->add_option("--out", bake_out, "output folder")->required();
+  bake_cmd->add_option("--threads", bake_threads, "worker threads (0 = all cores)");
+  bake_cmd->add_option("--check-rays", bake_check_rays, "rays of the error self-check (0 = none)");
+
+  std::string method = "reference", scattering = "single", samples, query_luts;
+  int query_threads = 0;
+  auto* query_cmd = app.add_subcommand("query", "rays in (CSV on stdin), radiance and transmittance out");
+  query_src.add_to(query_cmd);
+  query_cmd->add_option("--luts", query_luts, "baked folder (else baked in memory)");
+  query_cmd->add_option("--method", method, "lut | raymarch | seed | reference")->required();
+  query_cmd->add_option("--scattering", scattering, "single (default) | multiple");
+  query_cmd->add_option("--samples", samples, "N_in[,N_od] for raymarch and seed (default 30,20)");
+  query_cmd->add_option("--threads", query_threads, "worker threads (0 = all cores)");
+
+  std::string info_path;
+  auto* info_cmd = app.add_subcommand("info", "describe a baked folder or one of its files");
+  info_cmd->add_option("path", info_path, "FILE or DIR")->required();
+
+  cli::RenderOptions render;
+  std::string render_luts;
+  auto* render_cmd = app.add_subcommand("render", "render a picture of the sky (single scattering, raymarch)");
+  render_src.add_to(render_cmd);
+  render_cmd->add_option("--luts", render_luts, "baked folder (else baked in memory)");
+  render_cmd->add_option("--out", render.out_path, "image file (PNG, EXR, ...)");
+  render_cmd->add_option("--view", render.view, "sky (fisheye from the camera) | space (the planet)");
+  render_cmd->add_option("--altitude-m", render.altitude_m, "camera altitude");
+  render_cmd->add_option("--sun-zenith-deg", render.sun_zenith_deg, "sun zenith angle");
+  render_cmd->add_option("--size", render.size, "pixels per side");
+  render_cmd->add_option("--samples", render.in_scatter_samples, "in-scatter samples per pixel");
+  render_cmd->add_option("--exposure", render.exposure, "exposure before tone mapping");
+
+  cli::BenchOptions bench;
+  std::string bench_out;
+  auto* bench_cmd = app.add_subcommand("bench", "bake time and speed versus error of every method");
+  bench_src.add_to(bench_cmd);
+  bench_cmd->add_option("--rays", bench.rays, "view rays");
+  bench_cmd->add_option("--repeats", bench.repeats, "timing repeats (medians are reported)");
+  bench_cmd->add_option("--out", bench_out, "also write the report (Markdown) here");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (*bake_cmd) {
+      const AtmosphereParams params = bake_src.load();
+      const auto t0 = std::chrono::steady_clock::now();
+      const LutSet luts = bake(params, BakeOptions{bake_threads, stderr_progress()});
+      BakeReport report;
+      report.optical_depth_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (bake_check_rays > 0) {
+        const ErrorSummary e = measure_transmittance_error(luts, optical_depth_test_rays(params, bake_check_rays, 1));
+        report.transmittance_error_p50 = e.p50;
+        report.transmittance_error_p99 = e.p99;
+        report.transmittance_error_max = e.max;
+        report.error_rays = static_cast<int>(e.count);
+      }
+      write_lut_set(luts, bake_out, report);
+      std::printf("baked %s: optical depth %d x %d (%zu channels) in %.1f ms", bake_out.c_str(),
+                  params.luts.transmittance_mu, params.luts.transmittance_r, luts.optical_depth().channels().size(),
+                  report.optical_depth_bake_seconds * 1e3);
+      if (report.error_rays > 0)
+        std::printf("; transmittance error on %d rays: p50 %.2e p99 %.2e max %.2e", report.error_rays,
+                    report.transmittance_error_p50, report.transmittance_error_p99, report.transmittance_error_max);
+      std::printf("\n");
+    } else if (*query_cmd) {
+      cli::QueryOptions q;
+      q.params = query_src.load();
+      q.params_given = query_src.given();
+      if (!query_luts.empty()) q.luts_dir = query_luts;
+      q.method = cli::parse_method(method);
+      if (scattering != "single" && scattering != "multiple")
+        throw Error("--scattering: expected single or multiple, got \"" + scattering + "\"");
+      q.multiple_scattering = scattering == "multiple";
+      if (!samples.empty()) cli::parse_samples(samples, q);
+      q.threads = query_threads;
+      cli::run_query(std::cin, std::cout, std::cerr, q);
+    } else if (*info_cmd) {
+      std::cout << describe_baked(info_path);
+    } else if (*render_cmd) {
+      cli::run_render(render_src.load(), render_luts.empty() ? std::nullopt : std::optional(render_luts), render,
+                      std::cerr);
+    } else if (*bench_cmd) {
+      if (!bench_out.empty()) bench.out_path = bench_out;
+      cli::run_bench(bench_src.load(), bench, std::cout);
+    }
+  } catch (const Error& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "atmolut: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atmolut: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

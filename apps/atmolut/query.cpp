@@ -1,0 +1,191 @@
+#include "query.h"
+
+#include <cmath>
+#include <cstdio>
+#include <istream>
+#include <memory>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <atmolut/error.h>
+#include <atmolut/exr.h>
+#include <atmolut/methods.h>
+
+namespace atmolut::cli {
+
+Method parse_method(const std::string& name) {
+  if (name == "lut") return Method::lut;
+  if (name == "raymarch") return Method::raymarch;
+  if (name == "seed") return Method::seed;
+  if (name == "reference") return Method::reference;
+  throw Error("--method: unknown method \"" + name + "\" (lut, raymarch, seed, reference)");
+}
+
+void parse_samples(const std::string& text, QueryOptions& options) {
+  auto parse_count = [&](const std::string& s) {
+    size_t used = 0;
+    int n = 0;
+    try {
+      n = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || n < 1 || n > 1000000)
+      throw Error("--samples: expected N_in or N_in,N_od with counts from 1 to 1000000, got \"" + text + "\"");
+    return n;
+  };
+  const size_t comma = text.find(',');
+  options.in_scatter_samples = parse_count(text.substr(0, comma));
+  if (comma != std::string::npos) options.optical_depth_samples = parse_count(text.substr(comma + 1));
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const size_t b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream ss(line);
+  while (std::getline(ss, field, ',')) fields.push_back(trim(field));
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+struct Row {
+  std::vector<std::string> fields;
+  double altitude_m, view_zenith_deg, sun_zenith_deg, azimuth_deg, distance_m;
+};
+
+[[noreturn]] void line_error(size_t line, const std::string& what) {
+  throw Error("line " + std::to_string(line) + ": " + what);
+}
+
+double parse_number(const std::string& text, const std::string& column, size_t line) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size()) line_error(line, column + ": not a number: \"" + text + "\"");
+  if (!std::isfinite(v)) line_error(line, column + ": must be finite, got \"" + text + "\"");
+  return v;
+}
+
+}  // namespace
+
+void run_query(std::istream& in, std::ostream& out, std::ostream& err, const QueryOptions& options) {
+  if (options.multiple_scattering)
+    throw Error("--scattering multiple: not available yet (it arrives with the in-scatter LUTs); use single");
+  if (options.method == Method::lut)
+    throw Error("--method lut: not available yet (it arrives with the in-scatter LUTs); use raymarch, seed or reference");
+
+  // ---- parse everything first: a malformed row must leave stdout empty
+  std::string header_line;
+  if (!std::getline(in, header_line)) line_error(1, "empty input: expected a CSV header");
+  const std::vector<std::string> header = split_csv(header_line);
+  auto column = [&](const char* name, bool required) -> int {
+    int found = -1;
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) {
+        if (found >= 0) line_error(1, std::string("column ") + name + " appears twice");
+        found = static_cast<int>(i);
+      }
+    if (required && found < 0) line_error(1, std::string("missing column ") + name);
+    return found;
+  };
+  const int c_alt = column("altitude_m", true), c_view = column("view_zenith_deg", true),
+            c_sun = column("sun_zenith_deg", true), c_az = column("azimuth_deg", true),
+            c_dist = column("distance_m", false);
+  std::vector<Row> rows;
+  std::string line;
+  for (size_t n = 2; std::getline(in, line); ++n) {
+    if (trim(line).empty()) continue;
+    Row row;
+    row.fields = split_csv(line);
+    if (row.fields.size() != header.size())
+      line_error(n, "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(row.fields.size()));
+    row.altitude_m = parse_number(row.fields[c_alt], "altitude_m", n);
+    row.view_zenith_deg = parse_number(row.fields[c_view], "view_zenith_deg", n);
+    row.sun_zenith_deg = parse_number(row.fields[c_sun], "sun_zenith_deg", n);
+    row.azimuth_deg = parse_number(row.fields[c_az], "azimuth_deg", n);
+    if (row.view_zenith_deg < 0.0 || row.view_zenith_deg > 180.0)
+      line_error(n, "view_zenith_deg: must be in [0, 180]");
+    if (row.sun_zenith_deg < 0.0 || row.sun_zenith_deg > 180.0) line_error(n, "sun_zenith_deg: must be in [0, 180]");
+    row.distance_m = -1.0;
+    if (c_dist >= 0 && !row.fields[c_dist].empty()) {
+      row.distance_m = parse_number(row.fields[c_dist], "distance_m", n);
+      if (row.distance_m < 0.0) line_error(n, "distance_m: must be >= 0 (or empty: to the top or the ground)");
+    }
+    rows.push_back(std::move(row));
+  }
+
+  // ---- what the method needs
+  std::unique_ptr<LutSet> luts;
+  if (options.method == Method::raymarch) {
+    if (options.luts_dir)
+      luts = std::make_unique<LutSet>(options.params_given ? load_lut_set(*options.luts_dir, options.params)
+                                                           : load_lut_set(*options.luts_dir));
+    else
+      luts = std::make_unique<LutSet>(bake(options.params, BakeOptions{options.threads, {}}));
+  }
+  const AtmosphereParams& params = luts ? luts->params() : options.params;
+
+  // ---- evaluate (rows are independent: split over threads)
+  std::vector<RadianceTransmittance> results(rows.size());
+  const double deg = std::numbers::pi / 180.0;
+  auto evaluate = [&](size_t i) {
+    const Row& row = rows[i];
+    const ViewRay ray = view_ray_from_angles(params.bottom_radius, row.altitude_m, row.view_zenith_deg * deg,
+                                             row.sun_zenith_deg * deg, row.azimuth_deg * deg, row.distance_m);
+    const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), params.bottom_radius, params.top_radius);
+    switch (options.method) {
+      case Method::reference: results[i] = reference_single_scattering(params, seg); break;
+      case Method::seed:
+        results[i] = seed_single_scattering(params, seg, {options.in_scatter_samples, options.optical_depth_samples});
+        break;
+      case Method::raymarch: results[i] = raymarch_single_scattering(*luts, seg, options.in_scatter_samples); break;
+      case Method::lut: break;
+    }
+  };
+  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
+  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(rows.size() / 16 + 1)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (size_t i = t; i < rows.size(); i += threads) evaluate(i);
+    });
+  for (auto& t : pool) t.join();
+
+  // ---- write
+  std::ostringstream text;
+  text << header_line.substr(0, header_line.find_last_not_of("\r") + 1)
+       << ",radiance_r,radiance_g,radiance_b,transmittance_r,transmittance_g,transmittance_b\n";
+  char buffer[64];
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (size_t k = 0; k < rows[i].fields.size(); ++k) text << (k ? "," : "") << rows[i].fields[k];
+    for (int c = 0; c < 3; ++c) {
+      std::snprintf(buffer, sizeof buffer, ",%.10g", results[i].radiance[c]);
+      text << buffer;
+    }
+    for (int c = 0; c < 3; ++c) {
+      std::snprintf(buffer, sizeof buffer, ",%.10g", results[i].transmittance[c]);
+      text << buffer;
+    }
+    text << '\n';
+  }
+  out << text.str();
+  (void)err;
+}
+
+}  // namespace atmolut::cli

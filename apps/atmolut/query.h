@@ -1,0 +1,32 @@
+#pragma once
+// `atmolut query`: rays in (CSV on stdin), radiance and transmittance out (CSV on stdout).
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include <atmolut/params.h>
+
+namespace atmolut::cli {
+
+enum class Method { lut, raymarch, seed, reference };
+Method parse_method(const std::string& name);
+
+struct QueryOptions {
+  AtmosphereParams params;
+  std::optional<std::string> luts_dir;  // baked folder, for lut and raymarch
+  bool params_given = false;            // --preset/--config given: check the folder against them
+  Method method = Method::reference;
+  bool multiple_scattering = false;
+  int in_scatter_samples = 30;          // --samples N_in[,N_od]
+  int optical_depth_samples = 20;
+  int threads = 0;
+};
+
+// Parses "N_in" or "N_in,N_od" into the options; throws Error naming --samples.
+void parse_samples(const std::string& text, QueryOptions& options);
+
+// Reads the whole CSV, evaluates every row, then writes the output. On a malformed row it
+// throws Error naming the line (the header is line 1) before anything is written.
+void run_query(std::istream& in, std::ostream& out, std::ostream& err, const QueryOptions& options);
+
+}  // namespace atmolut::cli

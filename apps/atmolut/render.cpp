@@ -1,0 +1,83 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <ostream>
+#include <thread>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
+#include <glm/geometric.hpp>
+
+#include <atmolut/error.h>
+#include <atmolut/exr.h>
+#include <atmolut/methods.h>
+
+#include "commands.h"
+
+namespace atmolut::cli {
+
+namespace {
+
+// Radiance to display: divide by the sun's colour (the sun is white), expose, tone map
+// (1 - exp(-x)), encode as sRGB.
+unsigned char to_display(double radiance_over_sun, double exposure) {
+  const double x = 1.0 - std::exp(-std::max(radiance_over_sun, 0.0) * exposure);
+  const double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+  return static_cast<unsigned char>(std::clamp(s * 255.0 + 0.5, 0.0, 255.0));
+}
+
+}  // namespace
+
+void run_render(const AtmosphereParams& params_in, const std::optional<std::string>& luts_dir,
+                const RenderOptions& o, std::ostream& log) {
+  if (o.size < 8 || o.size > 8192) throw Error("--size: must be 8 to 8192 pixels");
+  if (o.view != "sky" && o.view != "space") throw Error("--view: expected sky or space");
+  const LutSet luts = luts_dir ? load_lut_set(*luts_dir) : bake(params_in);
+  const AtmosphereParams& p = luts.params();
+  const double deg = std::numbers::pi / 180.0;
+  const glm::dvec3 sun(std::sin(o.sun_zenith_deg * deg), 0.0, std::cos(o.sun_zenith_deg * deg));
+  const int n = o.size;
+  std::vector<unsigned char> pixels(size_t(n) * n * 3, 0);
+  double altitude = o.altitude_m;
+  if (o.view == "space" && altitude <= p.thickness()) altitude = 2.0 * p.top_radius;
+  const glm::dvec3 camera(0.0, 0.0, p.bottom_radius + altitude);
+  // Space view: looking at the planet's centre with a field of view that just holds the top.
+  const double half_fov = std::asin(std::min(1.0, 1.05 * p.top_radius / glm::length(camera)));
+  auto shade_row = [&](int y) {
+    for (int x = 0; x < n; ++x) {
+      const double sx = (x + 0.5) / n * 2.0 - 1.0, sy = 1.0 - (y + 0.5) / n * 2.0;
+      glm::dvec3 dir;
+      if (o.view == "sky") {
+        // Equidistant fisheye: the zenith at the centre, the horizon on the circle.
+        const double radius = std::sqrt(sx * sx + sy * sy);
+        if (radius > 1.0) continue;
+        const double zenith = radius * 0.5 * std::numbers::pi, azimuth = std::atan2(sy, sx);
+        dir = glm::dvec3(std::sin(zenith) * std::cos(azimuth), std::sin(zenith) * std::sin(azimuth), std::cos(zenith));
+      } else {
+        const double t = std::tan(half_fov);
+        dir = glm::normalize(glm::dvec3(sx * t, sy * t, -1.0));
+      }
+      const ViewRay ray{camera, dir, sun, -1.0};
+      const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+      const RadianceTransmittance result = raymarch_single_scattering(luts, seg, o.in_scatter_samples);
+      for (int c = 0; c < 3; ++c)
+        pixels[(size_t(y) * n + x) * 3 + c] = to_display(result.radiance[c] / p.solar_irradiance[c], o.exposure);
+    }
+  };
+  const unsigned threads = o.threads > 0 ? unsigned(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (int y = int(t); y < n; y += int(threads)) shade_row(y);
+    });
+  for (auto& t : pool) t.join();
+  auto out = OIIO::ImageOutput::create(o.out_path);
+  if (!out) throw Error(o.out_path + ": cannot write this image format");
+  OIIO::ImageSpec spec(n, n, 3, OIIO::TypeDesc::UINT8);
+  if (!out->open(o.out_path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close())
+    throw Error(o.out_path + ": " + out->geterror());
+  log << "wrote " << o.out_path << " (" << n << "x" << n << ", " << o.view << " view, sun zenith "
+      << o.sun_zenith_deg << " deg, raymarch " << o.in_scatter_samples << " samples)\n";
+}
+
+}  // namespace atmolut::cli

@@ -1,0 +1,77 @@
+#pragma once
+// Ray-sphere geometry in one place. Every root is taken in the form that does not cancel
+// (Haines et al., Ray Tracing Gems ch. 7; physics.md section 4), square roots are of max(x, 0),
+// cosines are clamped to [-1, 1] and distances to >= 0, so no input gives NaN.
+//
+// Two vocabularies: (r, mu) for a ray that starts at radius r with zenith cosine mu, as the LUT
+// parametrizations use it; and world-space rays (origin, unit direction, sphere centre) for a
+// camera anywhere, including 1e11 m away from a planet whose centre is off the origin.
+#include <glm/vec3.hpp>
+
+namespace atmolut {
+
+double clamp_cosine(double mu);
+double safe_sqrt(double x);
+// Radius clamped to [bottom_radius, top_radius].
+double clamp_radius(double r, double bottom_radius, double top_radius);
+
+// Zenith cosine of the horizon seen from radius r >= bottom_radius (<= 0).
+double horizon_mu(double r, double bottom_radius);
+// Whether the ray (r, mu) hits the sphere of radius bottom_radius (r >= bottom_radius).
+// Decide this once per ray and pass it down: near the horizon a recomputation can flip.
+bool ray_intersects_ground(double r, double mu, double bottom_radius);
+// Distance from (r, mu), r <= top_radius, to where the ray leaves the sphere top_radius.
+double distance_to_top_boundary(double r, double mu, double top_radius);
+// Distance from (r, mu) to the ground sphere along a ray that hits it.
+double distance_to_bottom_boundary(double r, double mu, double bottom_radius);
+// Distance along the ray to where it ends in the atmosphere: the ground if it hits it, else the
+// top. (r within [bottom_radius, top_radius].)
+double distance_to_nearest_boundary(double r, double mu, double bottom_radius, double top_radius,
+                                    bool ray_hits_ground);
+
+// Radius and zenith cosines at distance d along the ray (r, mu), with the sun at mu_s and
+// nu = view . sun (Bruneton 2017's formulas for points along a ray).
+double radius_at(double r, double mu, double d);
+double mu_at(double r, double mu, double d, double r_d);
+double mu_s_at(double r, double mu_s, double nu, double d, double r_d);
+
+// World-space ray against a sphere: entry and exit distances along the ray (t_near may be < 0
+// when the origin is inside). `dir` must be unit length.
+struct SphereHits {
+  bool hit = false;
+  double t_near = 0.0;
+  double t_far = 0.0;
+};
+SphereHits intersect_sphere(const glm::dvec3& origin, const glm::dvec3& dir,
+                            const glm::dvec3& center, double radius);
+
+// The part of a view ray that lies in the air: the origin moved to the entry point for a camera
+// in space, clipped at the ground and at max_distance. A camera below the ground stands on it.
+struct AirSegment {
+  bool in_air = false;      // false: no path through air (radiance 0, transmittance 1)
+  double r = 0.0;           // radius at the segment's start
+  double mu = 0.0;          // view zenith cosine there
+  double mu_s = 0.0;        // sun zenith cosine there
+  double nu = 0.0;          // view . sun
+  double length = 0.0;      // metres of air along the ray
+  bool ray_hits_ground = false;  // decided once, at the start
+  bool ends_on_ground = false;   // the segment stops at the ground (not cut by max_distance)
+  double start_distance = 0.0;   // distance from the camera to the start (entry from space)
+};
+
+struct ViewRay {
+  glm::dvec3 origin{0.0};        // camera, world space
+  glm::dvec3 direction{0.0, 0.0, 1.0};
+  glm::dvec3 sun_direction{0.0, 0.0, 1.0};
+  double max_distance = -1.0;    // from the camera; < 0: to the top or the ground
+};
+
+AirSegment clip_to_atmosphere(const ViewRay& ray, const glm::dvec3& planet_center,
+                              double bottom_radius, double top_radius);
+
+// The ray of a `query` row: camera at altitude_m above the ground on the +z axis of a planet
+// centred at the origin; view and sun zenith angles and the view azimuth relative to the sun.
+ViewRay view_ray_from_angles(double bottom_radius, double altitude_m, double view_zenith_rad,
+                             double sun_zenith_rad, double azimuth_rad, double max_distance_m);
+
+}  // namespace atmolut

@@ -1,0 +1,105 @@
+#pragma once
+// Atmosphere parameters: the planet, its air components, what a scene needs, and LUT sizes.
+// Lengths in metres, coefficients per metre, angles in radians unless a name says _deg.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace atmolut {
+
+// One value per colour channel (the three wavelengths of `wavelengths_nm`).
+using Rgb = glm::dvec3;
+
+enum class DensityKind { exponential, tent, seed };
+
+// Number density relative to its peak, as a function of altitude above the ground sphere.
+struct DensityProfile {
+  DensityKind kind = DensityKind::exponential;
+  double scale_height = 8000.0;  // exponential: exp(-h / scale_height)
+  double center = 25000.0;       // tent: 1 at center, 0 at center ± width/2
+  double width = 30000.0;
+  double falloff = 4.0;          // seed: exp(-falloff x) (1 - x), x = h / shell thickness
+};
+
+enum class PhaseKind { rayleigh, cornette_shanks, henyey_greenstein, none };
+
+enum class ComponentId : int { rayleigh = 0, mie = 1, ozone = 2 };
+inline constexpr int kComponentCount = 3;
+// JSON key of a component ("rayleigh", "mie", "ozone").
+const char* component_name(ComponentId id);
+
+struct Component {
+  Rgb scattering{0.0};  // per metre at peak density
+  Rgb absorption{0.0};  // per metre at peak density; extinction = scattering + absorption
+  DensityProfile density;
+  PhaseKind phase = PhaseKind::none;
+  double g = 0.0;       // asymmetry, for Cornette-Shanks and Henyey-Greenstein
+  Rgb extinction() const { return scattering + absorption; }
+};
+
+enum class MultipleScattering { none, fast, exact };
+
+// What a scene uses: atmolut bakes only this.
+struct SceneNeeds {
+  double camera_altitude_min_m = 0.0;
+  double camera_altitude_max_m = 1.0e12;  // default: from the ground to space
+  double max_sun_zenith_deg = 102.0;      // the lowest sun the scene shows
+  MultipleScattering multiple_scattering = MultipleScattering::fast;
+  int orders = 0;                         // exact mode: 0 = auto (until an order adds < 0.1 %)
+};
+
+enum class StorageFormat { float32, float16 };
+
+struct LutSizes {
+  int transmittance_mu = 384;
+  int transmittance_r = 256;
+  int scattering_nu = 8, scattering_mu_s = 32, scattering_mu = 128, scattering_r = 32;
+  int irradiance_mu_s = 64, irradiance_r = 16;
+  StorageFormat format = StorageFormat::float32;
+};
+
+struct AtmosphereParams {
+  double bottom_radius = 6360e3;
+  double top_radius = 6420e3;
+  Rgb solar_irradiance{1.474, 1.8504, 1.91198};
+  Rgb wavelengths_nm{680.0, 550.0, 440.0};
+  double sun_angular_radius = 0.004675;
+  Rgb ground_albedo{0.1};
+  std::optional<Component> rayleigh, mie, ozone;
+  SceneNeeds scene;
+  LutSizes luts;
+
+  const std::optional<Component>& component(ComponentId id) const;
+  std::optional<Component>& component(ComponentId id);
+  // The components this atmosphere models, in ComponentId order.
+  std::vector<ComponentId> modelled_components() const;
+  double thickness() const { return top_radius - bottom_radius; }
+};
+
+// Built-in presets: "earth" (the default), "seed", "mars" (physics.md, section 2).
+AtmosphereParams preset(std::string_view name);
+std::vector<std::string> preset_names();
+
+// Parses a configuration (design.md): a whole atmosphere, or {"preset": NAME, ...} overriding
+// only the listed fields. Validates; throws Error naming the field.
+AtmosphereParams params_from_json(std::string_view json_text);
+AtmosphereParams load_params_file(const std::string& path);
+
+// Throws Error naming the first invalid field.
+void validate(const AtmosphereParams& params);
+
+// Canonical JSON (keys sorted, every field written) and its 64-bit FNV-1a hash, so a baked file
+// can be checked against the parameters it was made from.
+std::string canonical_json(const AtmosphereParams& params);
+std::uint64_t params_hash(const AtmosphereParams& params);
+std::uint64_t fnv1a_64(std::string_view bytes);
+
+// Bytes the LUT set of these sizes takes in memory (validation caps it at 1 GiB).
+std::uint64_t lut_set_bytes(const LutSizes& sizes, int optical_depth_channels);
+
+}  // namespace atmolut

@@ -1,0 +1,27 @@
+# atmolut::atmolut: the core (GLM only in its interface). nlohmann_json is header-only and used
+# privately to read configurations; it is not needed by code that links the installed library.
+add_library(atmolut
+  geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp
+  parametrization.cpp optical_depth_lut.cpp lut_set.cpp reference.cpp methods.cpp accuracy.cpp)
+add_library(atmolut::atmolut ALIAS atmolut)
+target_include_directories(atmolut PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(atmolut PUBLIC glm::glm Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:atmolut_warnings>)
+target_compile_features(atmolut PUBLIC cxx_std_20)
+set_target_properties(atmolut PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME atmolut)
+install(TARGETS atmolut EXPORT atmolutTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# atmolut::exr: baked files (OpenEXR) and their manifest. Separate so that an engine that bakes
+# in memory does not link OpenEXR.
+if(ATMOLUT_WITH_EXR)
+  find_package(OpenEXR CONFIG REQUIRED)
+  add_library(atmolut_exr exr_io.cpp)
+  add_library(atmolut::exr ALIAS atmolut_exr)
+  target_link_libraries(atmolut_exr PUBLIC atmolut PRIVATE OpenEXR::OpenEXR
+    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:atmolut_warnings>)
+  set_target_properties(atmolut_exr PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME exr)
+  install(TARGETS atmolut_exr EXPORT atmolutTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()

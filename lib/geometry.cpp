@@ -1,0 +1,135 @@
+#include "atmolut/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace atmolut {
+
+double clamp_cosine(double mu) { return std::clamp(mu, -1.0, 1.0); }
+double safe_sqrt(double x) { return std::sqrt(std::max(x, 0.0)); }
+double clamp_radius(double r, double bottom_radius, double top_radius) {
+  return std::clamp(r, bottom_radius, top_radius);
+}
+
+double horizon_mu(double r, double bottom_radius) {
+  if (r <= bottom_radius) return 0.0;
+  return -safe_sqrt((r - bottom_radius) * (r + bottom_radius)) / r;
+}
+
+// Discriminant of the ground intersection, r^2 mu^2 - (r^2 - R^2), with the difference of squares
+// factored so that it does not cancel for a ray near the horizon.
+static double ground_discriminant(double r, double mu, double bottom_radius) {
+  return r * r * mu * mu - (r - bottom_radius) * (r + bottom_radius);
+}
+
+bool ray_intersects_ground(double r, double mu, double bottom_radius) {
+  return mu < 0.0 && ground_discriminant(r, mu, bottom_radius) >= 0.0;
+}
+
+double distance_to_top_boundary(double r, double mu, double top_radius) {
+  const double discriminant = (top_radius - r) * (top_radius + r) + r * r * mu * mu;
+  const double root = safe_sqrt(discriminant);
+  // For mu > 0 the root -r mu + sqrt(...) cancels; use its conjugate (R^2 - r^2)/(r mu + sqrt).
+  const double d = mu > 0.0 ? (top_radius - r) * (top_radius + r) / (r * mu + root) : -r * mu + root;
+  return std::max(d, 0.0);
+}
+
+double distance_to_bottom_boundary(double r, double mu, double bottom_radius) {
+  const double root = safe_sqrt(ground_discriminant(r, mu, bottom_radius));
+  const double denominator = -r * mu + root;  // > 0 on a ray that hits the ground
+  if (!(denominator > 0.0)) return 0.0;
+  // -r mu - sqrt(...) cancels near the horizon; (r^2 - R^2)/(-r mu + sqrt) does not.
+  return std::max((r - bottom_radius) * (r + bottom_radius) / denominator, 0.0);
+}
+
+double distance_to_nearest_boundary(double r, double mu, double bottom_radius, double top_radius,
+                                    bool ray_hits_ground) {
+  return ray_hits_ground ? distance_to_bottom_boundary(r, mu, bottom_radius)
+                         : distance_to_top_boundary(r, mu, top_radius);
+}
+
+double radius_at(double r, double mu, double d) { return safe_sqrt(d * d + 2.0 * r * mu * d + r * r); }
+
+double mu_at(double r, double mu, double d, double r_d) {
+  return r_d > 0.0 ? clamp_cosine((r * mu + d) / r_d) : 1.0;
+}
+
+double mu_s_at(double r, double mu_s, double nu, double d, double r_d) {
+  return r_d > 0.0 ? clamp_cosine((r * mu_s + d * nu) / r_d) : mu_s;
+}
+
+SphereHits intersect_sphere(const glm::dvec3& origin, const glm::dvec3& dir,
+                            const glm::dvec3& center, double radius) {
+  // Haines et al.: the discriminant from the centre-to-line offset l, not from (o.d)^2 - (o.o - R^2),
+  // which cancels when |o| >> R; the two roots as c/q and q so neither subtracts close values.
+  const glm::dvec3 o = origin - center;
+  const double b = -glm::dot(o, dir);
+  const glm::dvec3 l = o + b * dir;
+  const double l_len = glm::length(l);
+  const double discriminant = (radius - l_len) * (radius + l_len);
+  SphereHits hits;
+  if (discriminant < 0.0) return hits;
+  const double o_len = glm::length(o);
+  const double c = (o_len - radius) * (o_len + radius);
+  const double q = b + std::copysign(std::sqrt(discriminant), b);  // copysign(., +0) is +: no 0/0
+  double t0 = q != 0.0 ? c / q : 0.0;
+  double t1 = q;
+  if (t0 > t1) std::swap(t0, t1);
+  hits.hit = true;
+  hits.t_near = t0;
+  hits.t_far = t1;
+  return hits;
+}
+
+AirSegment clip_to_atmosphere(const ViewRay& ray, const glm::dvec3& planet_center,
+                              double bottom_radius, double top_radius) {
+  AirSegment seg;
+  const glm::dvec3 dir = glm::normalize(ray.direction);
+  const glm::dvec3 sun = glm::normalize(ray.sun_direction);
+  glm::dvec3 p = ray.origin - planet_center;
+  double r = glm::length(p);
+  if (r < bottom_radius) {
+    // A camera below the ground stands on it (straight up where it is the centre itself).
+    p = r > 0.0 ? p * (bottom_radius / r) : glm::dvec3(0.0, 0.0, bottom_radius);
+    r = bottom_radius;
+  }
+  if (r > top_radius) {
+    const SphereHits hits = intersect_sphere(p, dir, glm::dvec3(0.0), top_radius);
+    if (!hits.hit || hits.t_far <= 0.0) return seg;  // misses the atmosphere
+    seg.start_distance = std::max(hits.t_near, 0.0);
+    p += seg.start_distance * dir;
+    r = top_radius;  // the entry point lies on the top sphere; |p| carries rounding only
+  }
+  seg.r = r;
+  seg.mu = clamp_cosine(glm::dot(p, dir) / r);
+  seg.mu_s = clamp_cosine(glm::dot(p, sun) / r);
+  seg.nu = clamp_cosine(glm::dot(dir, sun));
+  seg.ray_hits_ground = ray_intersects_ground(r, seg.mu, bottom_radius);
+  double length = distance_to_nearest_boundary(r, seg.mu, bottom_radius, top_radius, seg.ray_hits_ground);
+  seg.ends_on_ground = seg.ray_hits_ground;
+  if (ray.max_distance >= 0.0) {
+    const double remaining = ray.max_distance - seg.start_distance;
+    if (remaining < length) {
+      length = std::max(remaining, 0.0);
+      seg.ends_on_ground = false;
+    }
+  }
+  seg.length = length;
+  seg.in_air = length > 0.0;
+  return seg;
+}
+
+ViewRay view_ray_from_angles(double bottom_radius, double altitude_m, double view_zenith_rad,
+                             double sun_zenith_rad, double azimuth_rad, double max_distance_m) {
+  ViewRay ray;
+  ray.origin = glm::dvec3(0.0, 0.0, bottom_radius + altitude_m);
+  const double sv = std::sin(view_zenith_rad);
+  ray.direction = glm::dvec3(sv * std::cos(azimuth_rad), sv * std::sin(azimuth_rad), std::cos(view_zenith_rad));
+  ray.sun_direction = glm::dvec3(std::sin(sun_zenith_rad), 0.0, std::cos(sun_zenith_rad));
+  ray.max_distance = max_distance_m;
+  return ray;
+}
+
+}  // namespace atmolut

@@ -1,0 +1,152 @@
+#include "atmolut/optical_depth_lut.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "atmolut/error.h"
+#include "atmolut/geometry.h"
+#include "atmolut/parametrization.h"
+#include "parallel.h"
+#include "quadrature.h"
+#include "ray_partition.h"
+
+namespace atmolut {
+
+OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu_texels, int r_texels,
+                                 std::vector<ComponentId> channels, std::vector<float> texels)
+    : bottom_radius_(bottom_radius),
+      top_radius_(top_radius),
+      mu_texels_(mu_texels),
+      r_texels_(r_texels),
+      channels_(std::move(channels)),
+      texels_(std::move(texels)) {
+  if (mu_texels_ < 2 || r_texels_ < 2) throw Error("optical-depth LUT: each axis needs at least 2 texels");
+  if (texels_.size() != size_t(mu_texels_) * r_texels_ * channels_.size())
+    throw Error("optical-depth LUT: " + std::to_string(texels_.size()) + " values for " +
+                std::to_string(mu_texels_) + " x " + std::to_string(r_texels_) + " texels x " +
+                std::to_string(channels_.size()) + " channels");
+}
+
+Columns OpticalDepthLut::column_to_top(double r, double mu) const {
+  Columns out;
+  if (channels_.empty()) return out;
+  const glm::dvec2 uv = transmittance_uv_from_r_mu(bottom_radius_, top_radius_, r, mu, mu_texels_, r_texels_);
+  // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.
+  const double x = uv.x * mu_texels_ - 0.5, y = uv.y * r_texels_ - 0.5;
+  const double fx0 = std::floor(x), fy0 = std::floor(y);
+  const double fx = x - fx0, fy = y - fy0;
+  const int x0 = std::clamp(static_cast<int>(fx0), 0, mu_texels_ - 1), x1 = std::min(x0 + 1, mu_texels_ - 1);
+  const int y0 = std::clamp(static_cast<int>(fy0), 0, r_texels_ - 1), y1 = std::min(y0 + 1, r_texels_ - 1);
+  const size_t nc = channels_.size();
+  const float* t00 = &texels_[(size_t(y0) * mu_texels_ + x0) * nc];
+  const float* t01 = &texels_[(size_t(y0) * mu_texels_ + x1) * nc];
+  const float* t10 = &texels_[(size_t(y1) * mu_texels_ + x0) * nc];
+  const float* t11 = &texels_[(size_t(y1) * mu_texels_ + x1) * nc];
+  // Bilinear in log(column): columns vary exponentially with the lowest altitude a ray reaches,
+  // which a linear blend of 256 texels across the horizon band gets wrong by up to 2 % in
+  // transmittance; the log blend is exact for one exponential layer along mu. Where a corner
+  // is 0 (a ray that misses the ozone layer, say) the blend falls back to linear.
+  for (size_t c = 0; c < nc; ++c) {
+    if (t00[c] > 0.0f && t01[c] > 0.0f && t10[c] > 0.0f && t11[c] > 0.0f) {
+      const double l00 = std::log(t00[c]), l01 = std::log(t01[c]), l10 = std::log(t10[c]), l11 = std::log(t11[c]);
+      const double row0 = l00 + (l01 - l00) * fx;
+      const double row1 = l10 + (l11 - l10) * fx;
+      out[channels_[c]] = std::exp(row0 + (row1 - row0) * fy);
+      continue;
+    }
+    const double row0 = t00[c] + (t01[c] - t00[c]) * fx;
+    const double row1 = t10[c] + (t11[c] - t10[c]) * fx;
+    out[channels_[c]] = row0 + (row1 - row0) * fy;
+  }
+  return out;
+}
+
+Columns OpticalDepthLut::column_along(double r, double mu, double d, bool ray_hits_ground) const {
+  r = clamp_radius(r, bottom_radius_, top_radius_);
+  const double r_d = clamp_radius(radius_at(r, mu, d), bottom_radius_, top_radius_);
+  const double mu_d = mu_at(r, mu, d, r_d);
+  Columns c = ray_hits_ground ? column_to_top(r_d, -mu_d) - column_to_top(r, -mu)
+                              : column_to_top(r, mu) - column_to_top(r_d, mu_d);
+  for (double& v : c.m) v = std::max(v, 0.0);
+  return c;
+}
+
+Columns baked_columns(const AtmosphereParams& params, double r, double mu, double d) {
+  static const detail::GaussLegendre rule(12);
+  Columns total;
+  if (!(d > 0.0)) return total;
+  const double dh = detail::density_altitude_scale(params);
+  // Monotone pieces of altitude along the ray, each integrated outwards from its lowest point
+  // in u = ln(1 + s / l), s the distance from that point and l the distance over which the
+  // densest component falls by e: Gauss-Legendre in u then samples the steep end densely.
+  struct Piece {
+    double t_low, t_far;  // lowest point of the piece, and its other end
+    double r0, mu0;       // radius and outward zenith cosine at the lowest point
+  };
+  Piece pieces[2];
+  int n_pieces = 0;
+  const double t_closest = -r * mu;
+  if (t_closest > 0.0 && t_closest < d) {
+    const double r0 = r * std::sqrt(std::max(0.0, (1.0 - mu) * (1.0 + mu)));
+    pieces[n_pieces++] = {t_closest, 0.0, r0, 0.0};
+    pieces[n_pieces++] = {t_closest, d, r0, 0.0};
+  } else if (t_closest <= 0.0) {
+    pieces[n_pieces++] = {0.0, d, r, std::max(mu, 0.0)};
+  } else {
+    const double r_d = radius_at(r, mu, d);
+    pieces[n_pieces++] = {d, 0.0, r_d, std::max(-mu_at(r, mu, d, r_d), 0.0)};
+  }
+  std::vector<double> kinks;
+  for (ComponentId id : params.modelled_components()) {
+    const DensityProfile& p = params.component(id)->density;
+    if (p.kind == DensityKind::tent)
+      for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
+        if (h > 0.0 && h < params.thickness()) detail::add_sphere_crossings(r, mu, d, params.bottom_radius + h, kinks);
+  }
+  for (int k = 0; k < n_pieces; ++k) {
+    const Piece& piece = pieces[k];
+    const double span = std::abs(piece.t_far - piece.t_low);
+    if (!(span > 0.0)) continue;
+    const double dir = piece.t_far > piece.t_low ? 1.0 : -1.0;
+    const double ell = detail::distance_to_rise(piece.r0, piece.mu0, dh);
+    // Sub-pieces between the density kinks that fall inside this piece, in distance s from its lowest point.
+    std::vector<double> cuts = {0.0, span};
+    for (double t : kinks) {
+      const double s = (t - piece.t_low) * dir;
+      if (s > 0.0 && s < span) cuts.push_back(s);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    for (size_t j = 0; j + 1 < cuts.size(); ++j) {
+      const double u0 = std::log1p(cuts[j] / ell), u1 = std::log1p(cuts[j + 1] / ell);
+      const double half = 0.5 * (u1 - u0), mid = 0.5 * (u1 + u0);
+      for (size_t i = 0; i < rule.nodes.size(); ++i) {
+        const double u = mid + half * rule.nodes[i];
+        const double s = ell * std::expm1(u);
+        const double jacobian = ell * std::exp(u);
+        const double t = piece.t_low + dir * s;
+        const double h = radius_at(r, mu, t) - params.bottom_radius;
+        total += densities_at_altitude(params, h) * (rule.weights[i] * half * jacobian);
+      }
+    }
+  }
+  return total;
+}
+
+OpticalDepthLut bake_optical_depth_lut(const AtmosphereParams& params, const BakeOptions& options) {
+  const int nmu = params.luts.transmittance_mu, nr = params.luts.transmittance_r;
+  const std::vector<ComponentId> channels = params.modelled_components();
+  const size_t nc = channels.size();
+  std::vector<float> texels(size_t(nmu) * nr * nc);
+  detail::parallel_for(nr, options, "optical depth", [&](int ri) {
+    for (int mi = 0; mi < nmu; ++mi) {
+      double r, mu;
+      transmittance_r_mu_from_uv(params.bottom_radius, params.top_radius,
+                                 {(mi + 0.5) / nmu, (ri + 0.5) / nr}, nmu, nr, r, mu);
+      const Columns c = baked_columns(params, r, mu, distance_to_top_boundary(r, mu, params.top_radius));
+      for (size_t k = 0; k < nc; ++k) texels[(size_t(ri) * nmu + mi) * nc + k] = static_cast<float>(c[channels[k]]);
+    }
+  });
+  return OpticalDepthLut(params.bottom_radius, params.top_radius, nmu, nr, channels, std::move(texels));
+}
+
+}  // namespace atmolut

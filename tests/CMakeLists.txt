@@ -1,0 +1,20 @@
+find_package(GTest CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)  # test_exr writes deliberately wrong files itself
+include(GoogleTest)
+
+# One binary per label; gtest_discover_tests gives each test case its own CTest entry.
+add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_reference.cpp test_query.cpp
+  test_exr.cpp test_lut_unit.cpp)
+target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
+gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp)
+target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
+gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
+
+# The installed package works from a separate project: install to a scratch prefix, then
+# configure, build and run tests/package against it.
+add_test(NAME package.find_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+set_tests_properties(package.find_package PROPERTIES LABELS package TIMEOUT 600)

@@ -1,0 +1,115 @@
+// `atmolut query`: CSV in, CSV out, and a message naming the line for every malformed input.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include <atmolut/error.h>
+
+#include "query.h"
+
+using namespace atmolut;
+
+namespace {
+
+cli::QueryOptions options(cli::Method m = cli::Method::reference) {
+  cli::QueryOptions o;
+  o.params = preset("earth");
+  o.params.luts.transmittance_mu = 64;
+  o.params.luts.transmittance_r = 32;
+  o.method = m;
+  return o;
+}
+
+std::string run(const std::string& csv, const cli::QueryOptions& o) {
+  std::istringstream in(csv);
+  std::ostringstream out, err;
+  cli::run_query(in, out, err, o);
+  return out.str();
+}
+
+void expect_error(const std::string& csv, std::initializer_list<const char*> fragments,
+                  const cli::QueryOptions& o = options()) {
+  std::istringstream in(csv);
+  std::ostringstream out, err;
+  try {
+    cli::run_query(in, out, err, o);
+    ADD_FAILURE() << "accepted: " << csv;
+  } catch (const Error& e) {
+    for (const char* f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what() << " lacks " << f;
+  }
+  EXPECT_TRUE(out.str().empty());
+}
+
+}  // namespace
+
+TEST(Query, OutputsInputColumnsThenRadianceAndTransmittance) {
+  const std::string out = run("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg,distance_m\n"
+                              "0,90,45,0,\n0,180,45,0,\n1e8,0,45,0,\n100,80,30,10,5000\n",
+                              options());
+  std::istringstream lines(out);
+  std::string header, line;
+  std::getline(lines, header);
+  EXPECT_EQ(header,
+            "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg,distance_m,radiance_r,radiance_g,radiance_b,"
+            "transmittance_r,transmittance_g,transmittance_b");
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("0,90,45,0,,", 0), 0u) << line;
+  std::getline(lines, line);  // from the ground downward: no air
+  EXPECT_EQ(line, "0,180,45,0,,0,0,0,1,1,1");
+  std::getline(lines, line);  // from space, looking away
+  EXPECT_EQ(line, "1e8,0,45,0,,0,0,0,1,1,1");
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("100,80,30,10,5000,", 0), 0u);
+}
+
+TEST(Query, ColumnsAreFoundByName) {
+  const std::string a = run("sun_zenith_deg,azimuth_deg,altitude_m,view_zenith_deg\n45,0,0,70\n", options());
+  const std::string b = run("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,70,45,0\n", options());
+  EXPECT_EQ(a.substr(a.find('\n') + 1 + std::string("45,0,0,70").size()),
+            b.substr(b.find('\n') + 1 + std::string("0,70,45,0").size()));
+}
+
+TEST(Query, MalformedInputNamesTheLine) {
+  const std::string h = "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n";
+  expect_error("", {"line 1", "empty"});
+  expect_error("altitude_m,view_zenith_deg,azimuth_deg\n0,1,2\n", {"line 1", "missing column sun_zenith_deg"});
+  expect_error("altitude_m,altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n", {"line 1", "twice"});
+  expect_error(h + "0,90,45,0\n0,90,45\n", {"line 3", "expected 4 fields, got 3"});
+  expect_error(h + "0,90,45,0,7\n", {"line 2", "expected 4 fields, got 5"});
+  expect_error(h + "zero,90,45,0\n", {"line 2", "altitude_m", "not a number"});
+  expect_error(h + "0,90x,45,0\n", {"line 2", "view_zenith_deg", "not a number"});
+  expect_error(h + "0,,45,0\n", {"line 2", "view_zenith_deg"});
+  expect_error(h + "0,nan,45,0\n", {"line 2", "view_zenith_deg", "finite"});
+  expect_error(h + "0,90,inf,0\n", {"line 2", "sun_zenith_deg", "finite"});
+  expect_error(h + "0,190,45,0\n", {"line 2", "view_zenith_deg", "[0, 180]"});
+  expect_error(h + "0,90,-1,0\n", {"line 2", "sun_zenith_deg", "[0, 180]"});
+  expect_error("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg,distance_m\n0,90,45,0,-5\n",
+               {"line 2", "distance_m", ">= 0"});
+  expect_error(h + "0,90,45,0\n\n0,90,45,0\n1,2\n", {"line 5"});
+}
+
+TEST(Query, OptionErrors) {
+  cli::QueryOptions o = options();
+  EXPECT_THROW(cli::parse_samples("0", o), Error);
+  EXPECT_THROW(cli::parse_samples("30,", o), Error);
+  EXPECT_THROW(cli::parse_samples("a,b", o), Error);
+  cli::parse_samples("64,40", o);
+  EXPECT_EQ(o.in_scatter_samples, 64);
+  EXPECT_EQ(o.optical_depth_samples, 40);
+  EXPECT_THROW(cli::parse_method("magic"), Error);
+  expect_error("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n", {"--method lut"}, options(cli::Method::lut));
+}
+
+TEST(Query, MethodsAgreeOnAnEasyRay) {
+  const std::string csv = "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,60,30,90\n";
+  auto radiance_r = [](const std::string& out) {
+    std::string line = out.substr(out.find('\n') + 1);
+    std::istringstream ss(line);
+    std::string f;
+    for (int i = 0; i < 5; ++i) std::getline(ss, f, ',');
+    return std::stod(f);
+  };
+  const double ref = radiance_r(run(csv, options(cli::Method::reference)));
+  EXPECT_NEAR(radiance_r(run(csv, options(cli::Method::seed))), ref, 0.03 * ref);
+  EXPECT_NEAR(radiance_r(run(csv, options(cli::Method::raymarch))), ref, 0.03 * ref);
+}
