@@ -50,6 +50,8 @@ RadianceTransmittance raymarch_single_scattering(const LutSet& luts, const AirSe
   const int n = std::max(in_scatter_samples, 1);
   const ScatteringPhase scattering(params, seg.nu);
   const double dt = seg.length / n;
+  const OpticalDepthLut& od = luts.optical_depth();
+  const Columns start = od.ray_start_column(seg.r, seg.mu, seg.ray_hits_ground);  // once per ray
   Rgb sum(0.0);
   for (int i = 0; i < n; ++i) {
     const double t = (i + 0.5) * dt;
@@ -57,11 +59,12 @@ RadianceTransmittance raymarch_single_scattering(const LutSet& luts, const AirSe
     const double mu_s_t = mu_s_at(seg.r, seg.mu_s, seg.nu, t, r_t);
     const Rgb to_sun = luts.transmittance_to_point_sun(r_t, mu_s_t);
     if (to_sun == Rgb(0.0)) continue;
-    const Rgb to_camera = luts.transmittance_along(seg.r, seg.mu, t, seg.ray_hits_ground);
+    const Rgb to_camera = luts.extinction().transmittance(od.column_along_from(start, seg.r, seg.mu, t, seg.ray_hits_ground));
     sum += scattering.at(densities_at_altitude(params, r_t - params.bottom_radius)) * to_camera * to_sun;
   }
   out.radiance = sum * dt * params.solar_irradiance;
-  out.transmittance = luts.transmittance_along(seg.r, seg.mu, seg.length, seg.ray_hits_ground);
+  out.transmittance =
+      luts.extinction().transmittance(od.column_along_from(start, seg.r, seg.mu, seg.length, seg.ray_hits_ground));
   return out;
 }
 

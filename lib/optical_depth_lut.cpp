@@ -25,6 +25,8 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
     throw Error("optical-depth LUT: " + std::to_string(texels_.size()) + " values for " +
                 std::to_string(mu_texels_) + " x " + std::to_string(r_texels_) + " texels x " +
                 std::to_string(channels_.size()) + " channels");
+  log_texels_.resize(texels_.size());
+  for (size_t i = 0; i < texels_.size(); ++i) log_texels_[i] = texels_[i] > 0.0f ? std::log(texels_[i]) : 0.0f;
 }
 
 Columns OpticalDepthLut::column_to_top(double r, double mu) const {
@@ -38,19 +40,18 @@ Columns OpticalDepthLut::column_to_top(double r, double mu) const {
   const int x0 = std::clamp(static_cast<int>(fx0), 0, mu_texels_ - 1), x1 = std::min(x0 + 1, mu_texels_ - 1);
   const int y0 = std::clamp(static_cast<int>(fy0), 0, r_texels_ - 1), y1 = std::min(y0 + 1, r_texels_ - 1);
   const size_t nc = channels_.size();
-  const float* t00 = &texels_[(size_t(y0) * mu_texels_ + x0) * nc];
-  const float* t01 = &texels_[(size_t(y0) * mu_texels_ + x1) * nc];
-  const float* t10 = &texels_[(size_t(y1) * mu_texels_ + x0) * nc];
-  const float* t11 = &texels_[(size_t(y1) * mu_texels_ + x1) * nc];
+  const size_t i00 = (size_t(y0) * mu_texels_ + x0) * nc, i01 = (size_t(y0) * mu_texels_ + x1) * nc;
+  const size_t i10 = (size_t(y1) * mu_texels_ + x0) * nc, i11 = (size_t(y1) * mu_texels_ + x1) * nc;
+  const float *t00 = &texels_[i00], *t01 = &texels_[i01], *t10 = &texels_[i10], *t11 = &texels_[i11];
+  const float *l00 = &log_texels_[i00], *l01 = &log_texels_[i01], *l10 = &log_texels_[i10], *l11 = &log_texels_[i11];
   // Bilinear in log(column): columns vary exponentially with the lowest altitude a ray reaches,
   // which a linear blend of 256 texels across the horizon band gets wrong by up to 2 % in
   // transmittance; the log blend is exact for one exponential layer along mu. Where a corner
   // is 0 (a ray that misses the ozone layer, say) the blend falls back to linear.
   for (size_t c = 0; c < nc; ++c) {
     if (t00[c] > 0.0f && t01[c] > 0.0f && t10[c] > 0.0f && t11[c] > 0.0f) {
-      const double l00 = std::log(t00[c]), l01 = std::log(t01[c]), l10 = std::log(t10[c]), l11 = std::log(t11[c]);
-      const double row0 = l00 + (l01 - l00) * fx;
-      const double row1 = l10 + (l11 - l10) * fx;
+      const double row0 = l00[c] + (double(l01[c]) - l00[c]) * fx;
+      const double row1 = l10[c] + (double(l11[c]) - l10[c]) * fx;
       out[channels_[c]] = std::exp(row0 + (row1 - row0) * fy);
       continue;
     }
@@ -61,14 +62,22 @@ Columns OpticalDepthLut::column_to_top(double r, double mu) const {
   return out;
 }
 
-Columns OpticalDepthLut::column_along(double r, double mu, double d, bool ray_hits_ground) const {
+Columns OpticalDepthLut::ray_start_column(double r, double mu, bool ray_hits_ground) const {
+  return column_to_top(clamp_radius(r, bottom_radius_, top_radius_), ray_hits_ground ? -mu : mu);
+}
+
+Columns OpticalDepthLut::column_along_from(const Columns& start_column, double r, double mu, double d,
+                                           bool ray_hits_ground) const {
   r = clamp_radius(r, bottom_radius_, top_radius_);
   const double r_d = clamp_radius(radius_at(r, mu, d), bottom_radius_, top_radius_);
   const double mu_d = mu_at(r, mu, d, r_d);
-  Columns c = ray_hits_ground ? column_to_top(r_d, -mu_d) - column_to_top(r, -mu)
-                              : column_to_top(r, mu) - column_to_top(r_d, mu_d);
+  Columns c = ray_hits_ground ? column_to_top(r_d, -mu_d) - start_column : start_column - column_to_top(r_d, mu_d);
   for (double& v : c.m) v = std::max(v, 0.0);
   return c;
+}
+
+Columns OpticalDepthLut::column_along(double r, double mu, double d, bool ray_hits_ground) const {
+  return column_along_from(ray_start_column(r, mu, ray_hits_ground), r, mu, d, ray_hits_ground);
 }
 
 Columns baked_columns(const AtmosphereParams& params, double r, double mu, double d) {

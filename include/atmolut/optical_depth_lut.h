@@ -33,12 +33,17 @@ class OpticalDepthLut {
   // Column densities over the first d metres of the ray (r, mu). A ray that hits the ground is
   // looked up in reverse, from each end upwards, so both lookups are rays that reach the top.
   Columns column_along(double r, double mu, double d, bool ray_hits_ground) const;
+  // The same split in two, so a march along one ray looks up its start only once:
+  // ray_start_column is the lookup at the ray's start, column_along_from the rest.
+  Columns ray_start_column(double r, double mu, bool ray_hits_ground) const;
+  Columns column_along_from(const Columns& start_column, double r, double mu, double d, bool ray_hits_ground) const;
 
  private:
   double bottom_radius_ = 0.0, top_radius_ = 0.0;
   int mu_texels_ = 0, r_texels_ = 0;
   std::vector<ComponentId> channels_;
   std::vector<float> texels_;
+  std::vector<float> log_texels_;  // log of each texel (where > 0), kept so a lookup takes no log
 };
 
 // Bakes the table at params.luts.transmittance_{mu,r}.
