@@ -105,12 +105,15 @@ Columns baked_columns(const AtmosphereParams& params, double r, double mu, doubl
     const double r_d = radius_at(r, mu, d);
     pieces[n_pieces++] = {d, 0.0, r_d, std::max(-mu_at(r, mu, d, r_d), 0.0)};
   }
-  std::vector<double> kinks;
-  for (ComponentId id : params.modelled_components()) {
-    const DensityProfile& p = params.component(id)->density;
-    if (p.kind == DensityKind::tent)
-      for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
-        if (h > 0.0 && h < params.thickness()) detail::add_sphere_crossings(r, mu, d, params.bottom_radius + h, kinks);
+  // Reused per thread: a bake calls this once per texel, and allocation would dominate.
+  thread_local std::vector<double> kinks, cuts;
+  kinks.clear();
+  for (int i = 0; i < kComponentCount; ++i) {
+    const auto& component = params.component(static_cast<ComponentId>(i));
+    if (!component || component->density.kind != DensityKind::tent) continue;
+    const DensityProfile& p = component->density;
+    for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
+      if (h > 0.0 && h < params.thickness()) detail::add_sphere_crossings(r, mu, d, params.bottom_radius + h, kinks);
   }
   for (int k = 0; k < n_pieces; ++k) {
     const Piece& piece = pieces[k];
@@ -119,7 +122,7 @@ Columns baked_columns(const AtmosphereParams& params, double r, double mu, doubl
     const double dir = piece.t_far > piece.t_low ? 1.0 : -1.0;
     const double ell = detail::distance_to_rise(piece.r0, piece.mu0, dh);
     // Sub-pieces between the density kinks that fall inside this piece, in distance s from its lowest point.
-    std::vector<double> cuts = {0.0, span};
+    cuts.assign({0.0, span});
     for (double t : kinks) {
       const double s = (t - piece.t_low) * dir;
       if (s > 0.0 && s < span) cuts.push_back(s);
