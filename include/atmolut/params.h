@@ -60,7 +60,7 @@ struct LutSizes {
   int transmittance_r = 256;
   int scattering_nu = 8, scattering_mu_s = 32, scattering_mu = 128, scattering_r = 32;
   int irradiance_mu_s = 64, irradiance_r = 16;
-  StorageFormat format = StorageFormat::float32;
+  StorageFormat format = StorageFormat::float32;  // in-scatter tables only: optical depth is always float32
 };
 
 struct AtmosphereParams {
