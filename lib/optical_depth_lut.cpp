@@ -108,13 +108,7 @@ Columns baked_columns(const AtmosphereParams& params, double r, double mu, doubl
   // Reused per thread: a bake calls this once per texel, and allocation would dominate.
   thread_local std::vector<double> kinks, cuts;
   kinks.clear();
-  for (int i = 0; i < kComponentCount; ++i) {
-    const auto& component = params.component(static_cast<ComponentId>(i));
-    if (!component || component->density.kind != DensityKind::tent) continue;
-    const DensityProfile& p = component->density;
-    for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
-      if (h > 0.0 && h < params.thickness()) detail::add_sphere_crossings(r, mu, d, params.bottom_radius + h, kinks);
-  }
+  detail::add_density_kink_crossings(params, r, mu, d, kinks);
   for (int k = 0; k < n_pieces; ++k) {
     const Piece& piece = pieces[k];
     const double span = std::abs(piece.t_far - piece.t_low);

@@ -38,6 +38,17 @@ void add_sphere_crossings(double r, double mu, double d, double radius, std::vec
     if (t > 0.0 && t < d) edges.push_back(t);
 }
 
+void add_density_kink_crossings(const AtmosphereParams& params, double r, double mu, double d,
+                                std::vector<double>& edges) {
+  for (int i = 0; i < kComponentCount; ++i) {
+    const auto& component = params.component(static_cast<ComponentId>(i));
+    if (!component || component->density.kind != DensityKind::tent) continue;
+    const DensityProfile& p = component->density;
+    for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
+      if (h > 0.0 && h < params.thickness()) add_sphere_crossings(r, mu, d, params.bottom_radius + h, edges);
+  }
+}
+
 // Edges at lowest + s * (2^k - 1) * scale, going from `lowest` towards `far` (exclusive).
 static void add_graded(double lowest, double far, double scale, std::vector<double>& edges) {
   const double span = std::abs(far - lowest);
@@ -63,12 +74,7 @@ std::vector<double> ray_panel_edges(const AtmosphereParams& params, double r, do
     const double mu_d = mu_at(r, mu, d, r_d);
     add_graded(d, 0.0, distance_to_rise(r_d, std::max(-mu_d, 0.0), dh), edges);
   }
-  for (ComponentId id : params.modelled_components()) {
-    const DensityProfile& p = params.component(id)->density;
-    if (p.kind == DensityKind::tent)
-      for (double h : {p.center - 0.5 * p.width, p.center, p.center + 0.5 * p.width})
-        if (h > 0.0 && h < params.thickness()) add_sphere_crossings(r, mu, d, params.bottom_radius + h, edges);
-  }
+  add_density_kink_crossings(params, r, mu, d, edges);
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   return edges;

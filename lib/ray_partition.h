@@ -18,6 +18,11 @@ double distance_to_rise(double r0, double mu0, double dh);
 // density kink radius, and edges graded geometrically away from the lowest point(s).
 std::vector<double> ray_panel_edges(const AtmosphereParams& params, double r, double mu, double d);
 
+// Adds the distances in (0, d) where the ray (r, mu) crosses a radius at which a density
+// profile has a kink (the tent's ends and peak).
+void add_density_kink_crossings(const AtmosphereParams& params, double r, double mu, double d,
+                                std::vector<double>& edges);
+
 // Adds the distances in (0, d) where the ray (r, mu) crosses the sphere of radius `radius`.
 void add_sphere_crossings(double r, double mu, double d, double radius, std::vector<double>& edges);
 
