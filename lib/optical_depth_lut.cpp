@@ -81,7 +81,7 @@ Columns OpticalDepthLut::column_along(double r, double mu, double d, bool ray_hi
 }
 
 Columns baked_columns(const AtmosphereParams& params, double r, double mu, double d) {
-  static const detail::GaussLegendre rule(12);
+  static const detail::GaussLegendre rule(10);  // 9e-8 relative against the reference; 12 gave 8e-9 at 15 % more time
   Columns total;
   if (!(d > 0.0)) return total;
   const double dh = detail::density_altitude_scale(params);
