@@ -2,7 +2,7 @@
 # privately to read configurations; it is not needed by code that links the installed library.
 add_library(atmolut
   geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp
-  parametrization.cpp optical_depth_lut.cpp lut_set.cpp reference.cpp methods.cpp accuracy.cpp)
+  parametrization.cpp optical_depth_lut.cpp scattering_lut.cpp scattering_bake.cpp half_float.cpp lut_set.cpp reference.cpp monte_carlo.cpp methods.cpp accuracy.cpp)
 add_library(atmolut::atmolut ALIAS atmolut)
 target_include_directories(atmolut PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

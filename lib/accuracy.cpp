@@ -106,4 +106,77 @@ ErrorSummary measure_transmittance_error(const LutSet& luts, const std::vector<R
   return summarize_errors(errors);
 }
 
+ViewRay ViewAngles::ray(const AtmosphereParams& params) const {
+  return view_ray_from_angles(params.bottom_radius, altitude_m, view_zenith, sun_zenith, azimuth, distance_m);
+}
+
+std::vector<ViewAngles> scattering_test_views(const AtmosphereParams& params, int count, std::uint64_t seed,
+                                              double max_sun_zenith_deg) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double deg = std::numbers::pi / 180.0;
+  std::vector<ViewAngles> views;
+  views.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    ViewAngles v;
+    // Altitude: a quarter on the ground, the rest log-uniform over 8 decades of the shell's
+    // thickness (earth: 1 m to 1e8 m).
+    v.altitude_m = uniform(rng) < 0.25 ? 0.0 : params.thickness() * std::pow(10.0, 8.0 * uniform(rng) - 4.78);
+    const double r = params.bottom_radius + v.altitude_m;
+    const double horizon_zenith = std::acos(horizon_mu(r, params.bottom_radius));
+    const int kind = i % 3;
+    const bool near_horizon = kind == 1 || (kind == 2 && uniform(rng) < 0.5);
+    v.view_zenith = near_horizon ? horizon_zenith + (2.0 * uniform(rng) - 1.0) * 0.5 * deg
+                                 : std::acos(2.0 * uniform(rng) - 1.0);
+    v.view_zenith = std::clamp(v.view_zenith, 0.0, std::numbers::pi);
+    const double lo = kind == 2 ? std::min(85.0, max_sun_zenith_deg) : 0.0;
+    v.sun_zenith = (lo + (max_sun_zenith_deg - lo) * uniform(rng)) * deg;
+    v.azimuth = std::numbers::pi * uniform(rng);
+    views.push_back(v);
+  }
+  return views;
+}
+
+std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& params) {
+  const double deg = std::numbers::pi / 180.0;
+  const double t = params.thickness();
+  std::vector<ViewAngles> views;
+  const double altitudes[] = {0.0, t / 6.0, 5.0 * t / 6.0, 3.0 * t};
+  const double suns[] = {30.0, 80.0, std::min(96.0, params.scene.max_sun_zenith_deg)};
+  for (double alt : altitudes) {
+    const double r = params.bottom_radius + alt;
+    const double horizon = std::acos(horizon_mu(std::min(r, params.top_radius), params.bottom_radius)) / deg;
+    // Up, high, near the horizon (above and below), down; from space towards the limb and the disk.
+    const double zeniths[] = {5.0, 45.0, horizon - 3.0, horizon + 2.0, 150.0, 178.0};
+    int k = 0;
+    for (double sun : suns)
+      for (double vz : zeniths) {
+        ViewAngles v;
+        v.altitude_m = alt;
+        v.sun_zenith = sun * deg;
+        v.view_zenith = std::clamp(vz, 0.0, 180.0) * deg;
+        v.azimuth = (k++ % 3) * 90.0 * deg;
+        views.push_back(v);
+      }
+    (void)r;
+  }
+  return views;
+}
+
+RadianceErrors compare_radiance(const std::vector<RadianceTransmittance>& values,
+                                const std::vector<RadianceTransmittance>& reference) {
+  RadianceErrors out;
+  std::vector<Rgb> ref_radiance;
+  for (const auto& r : reference) ref_radiance.push_back(r.radiance);
+  const Rgb p90 = radiance_p90(ref_radiance);
+  std::vector<double> t_err;
+  for (size_t i = 0; i < values.size() && i < reference.size(); ++i) {
+    out.per_row.push_back(radiance_error(values[i].radiance, reference[i].radiance, p90));
+    t_err.push_back(transmittance_error(values[i].transmittance, reference[i].transmittance));
+  }
+  out.radiance = summarize_errors(out.per_row);
+  out.transmittance = summarize_errors(t_err);
+  return out;
+}
+
 }  // namespace atmolut

@@ -1,13 +1,21 @@
 #include "atmolut/lut_set.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <numbers>
+
 #include "atmolut/geometry.h"
+#include "half_float.h"
+#include "scattering_bake.h"
 #include "quadrature.h"
 #include "sun_disk.h"
 
 namespace atmolut {
 
-LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth)
-    : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_) {}
+LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables)
+    : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {}
 
 Rgb LutSet::transmittance_to_top(double r, double mu) const {
   return extinction_.transmittance(optical_depth_.column_to_top(r, mu));
@@ -32,9 +40,223 @@ Rgb LutSet::transmittance_to_sun(double r, double mu_s) const {
                                        [&](double mu) { return transmittance_to_top(r, mu); });
 }
 
+bool LutSet::in_scattering_domain(double r, double mu_s) const {
+  if (!tables_.scattering) return false;
+  const ScatteringDomain& d = tables_.scattering->domain();
+  const double tol = 1e-9 * params_.top_radius;
+  return r >= d.r_min - tol && r <= d.r_max + tol && mu_s >= d.mu_s_min - 1e-12;
+}
+
+Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
+  if (!tables_.scattering) return Rgb(0.0);
+  const int i = tables_.scattering->quantity_index(ScatteringQuantity::multiple);
+  if (i < 0) return Rgb(0.0);
+  Rgb q[3];
+  tables_.scattering->lookup(r, mu, mu_s, nu, ray_hits_ground, q);
+  return q[i];
+}
+
+Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
+  if (!tables_.scattering) return Rgb(0.0);
+  return detail::table_radiance(params_, *tables_.scattering, r, mu, mu_s, nu, ray_hits_ground);
+}
+
+namespace {
+
+// In-scattered light (unit solar irradiance) over [0, d] of a ray by direct integration of its
+// sources: single scattering exactly (lit pieces only), multiple scattering from the transfer
+// table (sigma_s Psi_ms), or none.
+Rgb integrate_single(const LutSet& luts, double r, double mu, double mu_s, double nu, double d, bool hits) {
+  const AtmosphereParams& p = luts.params();
+  const detail::PhaseFreeSingle single = detail::phase_free_single_scattering(luts, r, mu, mu_s, nu, d, hits);
+  Rgb out = single.rayleigh * rayleigh_phase(nu);
+  if (p.mie) out += single.mie * component_phase(*p.mie, nu);
+  return out;
+}
+
+Rgb integrate_sources(const LutSet& luts, double r, double mu, double mu_s, double nu, double d, bool hits) {
+  Rgb out = integrate_single(luts, r, mu, mu_s, nu, d, hits);
+  if (luts.multiple_transfer()) out += detail::integrate_multiple_transfer(luts, *luts.multiple_transfer(), r, mu, mu_s, nu, d, hits);
+  return out;
+}
+
+}  // namespace
+
+bool LutSet::uses_direct_single(const AirSegment& seg) const {
+  if (!seg.in_air) return false;
+  const double R_g = params_.bottom_radius, R_t = params_.top_radius;
+  const double r = clamp_radius(seg.r, R_g, R_t);
+  const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
+  if (seg.length < full * (1.0 - 1e-9)) return true;
+  return detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, full);
+}
+
+RadianceTransmittance LutSet::radiance_along(const AirSegment& seg) const {
+  RadianceTransmittance out;
+  if (!seg.in_air || !(seg.length > 0.0)) return out;
+  const double R_g = params_.bottom_radius, R_t = params_.top_radius;
+  const double r = clamp_radius(seg.r, R_g, R_t);
+  const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
+  const double d = std::min(seg.length, full);
+  out.transmittance = transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
+  if (!tables_.scattering) return out;
+  if (d >= full * (1.0 - 1e-9)) {
+    if (detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, d)) {
+      // Twilight: the table's single scattering is replaced by a direct integration.
+      out.radiance = (integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground) +
+                      table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground)) * params_.solar_irradiance;
+      return out;
+    }
+    out.radiance = table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground) * params_.solar_irradiance;
+    return out;
+  }
+  // Aerial perspective: the sources integrated along the segment. The difference of two table
+  // lookups, S(x) - T(x, x0) S(x0), cancels near the horizon and on short segments (a white
+  // stripe, negative light: Bruneton issue #26); the integration costs ~20 transmittance
+  // lookups but is never negative and continuous across the horizon.
+  out.radiance = integrate_sources(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground) * params_.solar_irradiance;
+  return out;
+}
+
+RadianceTransmittance LutSet::sky(const ViewRay& ray, const glm::dvec3& planet_center) const {
+  return radiance_along(clip_to_atmosphere(ray, planet_center, params_.bottom_radius, params_.top_radius));
+}
+
+Rgb LutSet::sun_irradiance(double r, double mu_s) const {
+  // Average of max(cos, 0) over the disk (Bruneton 2017's smooth form): 0 below -alpha, mu_s above alpha.
+  const double alpha = params_.sun_angular_radius;
+  const double cos_factor = mu_s < -alpha ? 0.0 : (mu_s > alpha ? mu_s : (mu_s + alpha) * (mu_s + alpha) / (4.0 * alpha));
+  return params_.solar_irradiance * transmittance_to_sun(r, mu_s) * cos_factor;
+}
+
+Rgb LutSet::sky_irradiance(double r, double mu_s) const {
+  if (!tables_.irradiance) return Rgb(0.0);
+  return params_.solar_irradiance * tables_.irradiance->lookup(r, mu_s);
+}
+
+namespace {
+
+// The full-shell grid the orders of scattering run on (exact), or that the irradiance is taken
+// from (fast, none: it needs little). test_multiple measures what it costs and buys.
+constexpr ScatteringSizes kOrdersGrid{8, 32, 128, 32};
+constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};
+constexpr int kTransferMuS = 32, kTransferR = 32;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
   validate(params);
-  return LutSet(params, bake_optical_depth_lut(params, options));
+  using clock = std::chrono::steady_clock;
+  InScatterTables tables;
+  auto t0 = clock::now();
+  OpticalDepthLut od = bake_optical_depth_lut(params, options);
+  tables.record.optical_depth_seconds = seconds_since(t0);
+  const LutSet base(params, od);
+  if (!params.rayleigh && !params.mie) return LutSet(params, std::move(od), std::move(tables));
+
+  const double R_g = params.bottom_radius, R_t = params.top_radius, thickness = params.thickness();
+  const SceneNeeds& scene = params.scene;
+  // The stored 4D table covers the declared cameras and suns only.
+  ScatteringDomain fine;
+  fine.bottom_radius = R_g;
+  fine.top_radius = R_t;
+  fine.r_min = R_g + std::clamp(scene.camera_altitude_min_m, 0.0, thickness);
+  fine.r_max = R_g + std::clamp(scene.camera_altitude_max_m, 0.0, thickness);
+  fine.mu_s_min = std::cos(scene.max_sun_zenith_deg * std::numbers::pi / 180.0);
+  ScatteringSizes fine_sizes{params.luts.scattering_nu, params.luts.scattering_mu_s, params.luts.scattering_mu,
+                             fine.r_min == fine.r_max ? 1 : params.luts.scattering_r};
+  // What other tables need stays whole: the whole shell, and suns down to the lowest one seen
+  // anywhere a ray from a declared camera can reach (2 acos(R_g / R_t) further round the planet).
+  ScatteringDomain aux = fine;
+  aux.r_min = R_g;
+  aux.r_max = R_t;
+  const double reach_deg = 2.0 * std::acos(R_g / R_t) * 180.0 / std::numbers::pi;
+  aux.mu_s_min = std::cos(std::min(180.0, scene.max_sun_zenith_deg + reach_deg) * std::numbers::pi / 180.0);
+  // Coarser than the stored table (multiple scattering is smooth), and never more than 4 times
+  // finer than it along an axis (small test bakes stay small).
+  const ScatteringSizes& grid = scene.multiple_scattering == MultipleScattering::exact ? kOrdersGrid : kIrradianceGrid;
+  const LutSizes& ls = params.luts;
+  const ScatteringSizes aux_sizes{std::min(grid.nu, 4 * ls.scattering_nu), std::min(grid.mu_s, 4 * ls.scattering_mu_s),
+                                  std::min(grid.mu, 4 * ls.scattering_mu), std::min(grid.r, std::max(4 * ls.scattering_r, 2))};
+  const int transfer_mu_s = std::min(kTransferMuS, 2 * params.luts.scattering_mu_s);
+  const int transfer_r = std::min(kTransferR, 2 * params.luts.scattering_r);
+
+  std::optional<ScatteringLut> aux_table;
+  t0 = clock::now();
+  switch (scene.multiple_scattering) {
+    case MultipleScattering::none:
+      tables.record.multiple_scattering = "none";
+      tables.record.orders = 1;
+      break;
+    case MultipleScattering::fast:
+      tables.record.multiple_scattering = "fast";
+      tables.record.orders = 0;
+      tables.multiple_transfer = detail::bake_multiple_transfer(base, transfer_mu_s, transfer_r, options);
+      break;
+    case MultipleScattering::exact: {
+      tables.record.multiple_scattering = "exact";
+      int done = 1;
+      SunAngleTable transfer;
+      aux_table = detail::bake_orders_of_scattering(base, aux, aux_sizes, scene.orders, options, done, &transfer,
+                                                    transfer_mu_s, transfer_r);
+      tables.multiple_transfer = std::move(transfer);
+      tables.record.orders = done;
+      break;
+    }
+  }
+  tables.record.multiple_seconds = seconds_since(t0);
+  t0 = clock::now();
+  detail::MultipleSource source;
+  if (aux_table) source.table = &*aux_table;
+  else if (tables.multiple_transfer) source.transfer = &*tables.multiple_transfer;
+  tables.scattering = detail::bake_scattering(base, fine, fine_sizes, source, options, "scattering");
+  tables.record.single_seconds = seconds_since(t0);
+  t0 = clock::now();
+  if (fine.r_min == R_g && fine.r_max == R_t) {
+    // The sky as the evaluation sees it (the 4D table, and twilight integrated directly).
+    const LutSet partial(params, od, tables);
+    tables.irradiance = detail::bake_sky_irradiance(
+        base,
+        [&](double r, double mu, double mu_s, double nu) {
+          AirSegment seg;
+          seg.in_air = true;
+          seg.r = r;
+          seg.mu = mu;
+          seg.mu_s = mu_s;
+          seg.nu = nu;
+          seg.length = distance_to_top_boundary(r, mu, R_t);
+          return partial.radiance_along(seg).radiance / params.solar_irradiance;
+        },
+        aux.mu_s_min, params.luts.irradiance_mu_s, params.luts.irradiance_r, options);
+  } else {
+    // The stored table covers only the declared cameras: the irradiance of the whole shell comes
+    // from a coarse full-shell table.
+    if (!aux_table) aux_table = detail::bake_scattering(base, aux, aux_sizes, source, options, "scattering (irradiance grid)");
+    tables.irradiance = detail::bake_sky_irradiance(base, *aux_table, aux.mu_s_min, params.luts.irradiance_mu_s,
+                                                    params.luts.irradiance_r, options);
+  }
+  tables.record.irradiance_seconds = seconds_since(t0);
+  if (params.luts.format == StorageFormat::float16) {
+    // Rounded here exactly as the file will hold them (power-of-two scale per quantity), so a
+    // set in memory and the same set loaded back evaluate identically.
+    std::vector<double> scales;
+    std::vector<float> texels = tables.scattering->texels();
+    detail::round_quantities_to_half(texels, int(tables.scattering->quantities().size()), scales);
+    tables.scattering = ScatteringLut(tables.scattering->domain(), tables.scattering->sizes(),
+                                      tables.scattering->quantities(), std::move(texels));
+    for (std::optional<SunAngleTable>* t : {&tables.irradiance, &tables.multiple_transfer}) {
+      if (!*t) continue;
+      std::vector<float> v = (*t)->texels();
+      detail::round_quantities_to_half(v, 1, scales);
+      **t = SunAngleTable((*t)->kind(), (*t)->bottom_radius(), (*t)->top_radius(), (*t)->mu_s_min(), (*t)->mu_s_texels(),
+                          (*t)->r_texels(), std::move(v));
+    }
+  }
+  return LutSet(params, std::move(od), std::move(tables));
 }
 
 }  // namespace atmolut

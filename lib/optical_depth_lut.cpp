@@ -84,57 +84,12 @@ Columns baked_columns(const AtmosphereParams& params, double r, double mu, doubl
   static const detail::GaussLegendre rule(10);  // 9e-8 relative against the reference; 12 gave 8e-9 at 15 % more time
   Columns total;
   if (!(d > 0.0)) return total;
-  const double dh = detail::density_altitude_scale(params);
-  // Monotone pieces of altitude along the ray, each integrated outwards from its lowest point
-  // in u = ln(1 + s / l), s the distance from that point and l the distance over which the
-  // densest component falls by e: Gauss-Legendre in u then samples the steep end densely.
-  struct Piece {
-    double t_low, t_far;  // lowest point of the piece, and its other end
-    double r0, mu0;       // radius and outward zenith cosine at the lowest point
-  };
-  Piece pieces[2];
-  int n_pieces = 0;
-  const double t_closest = -r * mu;
-  if (t_closest > 0.0 && t_closest < d) {
-    const double r0 = r * std::sqrt(std::max(0.0, (1.0 - mu) * (1.0 + mu)));
-    pieces[n_pieces++] = {t_closest, 0.0, r0, 0.0};
-    pieces[n_pieces++] = {t_closest, d, r0, 0.0};
-  } else if (t_closest <= 0.0) {
-    pieces[n_pieces++] = {0.0, d, r, std::max(mu, 0.0)};
-  } else {
-    const double r_d = radius_at(r, mu, d);
-    pieces[n_pieces++] = {d, 0.0, r_d, std::max(-mu_at(r, mu, d, r_d), 0.0)};
-  }
   // Reused per thread: a bake calls this once per texel, and allocation would dominate.
-  thread_local std::vector<double> kinks, cuts;
-  kinks.clear();
-  detail::add_density_kink_crossings(params, r, mu, d, kinks);
-  for (int k = 0; k < n_pieces; ++k) {
-    const Piece& piece = pieces[k];
-    const double span = std::abs(piece.t_far - piece.t_low);
-    if (!(span > 0.0)) continue;
-    const double dir = piece.t_far > piece.t_low ? 1.0 : -1.0;
-    const double ell = detail::distance_to_rise(piece.r0, piece.mu0, dh);
-    // Sub-pieces between the density kinks that fall inside this piece, in distance s from its lowest point.
-    cuts.assign({0.0, span});
-    for (double t : kinks) {
-      const double s = (t - piece.t_low) * dir;
-      if (s > 0.0 && s < span) cuts.push_back(s);
-    }
-    std::sort(cuts.begin(), cuts.end());
-    for (size_t j = 0; j + 1 < cuts.size(); ++j) {
-      const double u0 = std::log1p(cuts[j] / ell), u1 = std::log1p(cuts[j + 1] / ell);
-      const double half = 0.5 * (u1 - u0), mid = 0.5 * (u1 + u0);
-      for (size_t i = 0; i < rule.nodes.size(); ++i) {
-        const double u = mid + half * rule.nodes[i];
-        const double s = ell * std::expm1(u);
-        const double jacobian = ell * std::exp(u);
-        const double t = piece.t_low + dir * s;
-        const double h = radius_at(r, mu, t) - params.bottom_radius;
-        total += densities_at_altitude(params, h) * (rule.weights[i] * half * jacobian);
-      }
-    }
-  }
+  thread_local std::vector<detail::RayNode> nodes;
+  nodes.clear();
+  detail::add_graded_ray_nodes(params, r, mu, 0.0, d, rule, nodes);
+  for (const detail::RayNode& n : nodes)
+    total += densities_at_altitude(params, radius_at(r, mu, n.t) - params.bottom_radius) * n.weight;
   return total;
 }
 

@@ -39,3 +39,137 @@ void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dv
 }
 
 }  // namespace atmolut
+
+#include "atmolut/scattering_lut.h"
+
+namespace atmolut {
+
+namespace {
+double shell_h(double bottom_radius, double top_radius) {
+  return std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
+}
+double rho_of(double bottom_radius, double r) { return safe_sqrt((r - bottom_radius) * (r + bottom_radius)); }
+}  // namespace
+
+double scattering_x_r(const ScatteringDomain& domain, double r) {
+  const double rho_min = rho_of(domain.bottom_radius, domain.r_min);
+  const double rho_max = rho_of(domain.bottom_radius, domain.r_max);
+  if (!(rho_max > rho_min)) return 0.0;
+  const double rho = rho_of(domain.bottom_radius, clamp_radius(r, domain.r_min, domain.r_max));
+  return std::clamp((rho - rho_min) / (rho_max - rho_min), 0.0, 1.0);
+}
+
+double scattering_r_from_x(const ScatteringDomain& domain, double x_r) {
+  const double rho_min = rho_of(domain.bottom_radius, domain.r_min);
+  const double rho_max = rho_of(domain.bottom_radius, domain.r_max);
+  const double rho = rho_min + std::clamp(x_r, 0.0, 1.0) * (rho_max - rho_min);
+  return clamp_radius(std::sqrt(rho * rho + domain.bottom_radius * domain.bottom_radius), domain.r_min, domain.r_max);
+}
+
+double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
+                           int mu_texels) {
+  r = clamp_radius(r, bottom_radius, top_radius);
+  mu = clamp_cosine(mu);
+  const double H = shell_h(bottom_radius, top_radius);
+  const double rho = rho_of(bottom_radius, r);
+  const double half_last = mu_texels / 2 - 1;
+  if (ray_hits_ground) {
+    // Distance to the ground, from r - R_g (straight down) to rho (the horizon).
+    const double d = distance_to_bottom_boundary(r, std::min(mu, horizon_mu(r, bottom_radius)), bottom_radius);
+    const double d_min = r - bottom_radius, d_max = rho;
+    const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
+    return half_last * (1.0 - x);
+  }
+  const double d = distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
+  const double d_min = top_radius - r, d_max = rho + H;
+  const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
+  return mu_texels / 2 + half_last * x;
+}
+
+double scattering_mu_from_index(double bottom_radius, double top_radius, double r, double mu_index, int mu_texels,
+                                bool& ray_hits_ground) {
+  r = clamp_radius(r, bottom_radius, top_radius);
+  const double H = shell_h(bottom_radius, top_radius);
+  const double rho = rho_of(bottom_radius, r);
+  const int half = mu_texels / 2;
+  const double half_last = half - 1;
+  if (mu_index < half) {
+    ray_hits_ground = true;
+    const double x = std::clamp(1.0 - mu_index / half_last, 0.0, 1.0);
+    const double d_min = r - bottom_radius, d_max = rho;
+    const double d = d_min + x * (d_max - d_min);
+    // R_g^2 = r^2 + d^2 + 2 r d mu.
+    return d == 0.0 ? -1.0 : clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d));
+  }
+  ray_hits_ground = false;
+  const double x = std::clamp((mu_index - half) / half_last, 0.0, 1.0);
+  const double d_min = top_radius - r, d_max = rho + H;
+  const double d = d_min + x * (d_max - d_min);
+  return d == 0.0 ? 1.0 : clamp_cosine((H * H - rho * rho - d * d) / (2.0 * r * d));
+}
+
+namespace {
+// a(mu_s) of Bruneton's mu_s mapping.
+double mu_s_a(double bottom_radius, double top_radius, double mu_s) {
+  const double H = shell_h(bottom_radius, top_radius);
+  const double d_min = top_radius - bottom_radius;
+  const double d = distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius);
+  return (d - d_min) / (H - d_min);
+}
+}  // namespace
+
+double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s) {
+  const double a = mu_s_a(bottom_radius, top_radius, mu_s);
+  const double A = mu_s_a(bottom_radius, top_radius, mu_s_min);
+  return std::clamp(std::max(1.0 - a / A, 0.0) / (1.0 + a), 0.0, 1.0);
+}
+
+double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  const double H = shell_h(bottom_radius, top_radius);
+  const double d_min = top_radius - bottom_radius;
+  const double A = mu_s_a(bottom_radius, top_radius, mu_s_min);
+  const double a = (A - x * A) / (1.0 + x * A);
+  const double d = d_min + std::min(a, A) * (H - d_min);
+  // R_t^2 = R_g^2 + d^2 + 2 R_g d mu_s.
+  return d == 0.0 ? 1.0 : clamp_cosine((H * H - d * d) / (2.0 * bottom_radius * d));
+}
+
+double scattering_x_nu(double mu, double mu_s, double nu) {
+  mu = clamp_cosine(mu);
+  mu_s = clamp_cosine(mu_s);
+  const double s = std::sqrt(std::max((1.0 - mu * mu) * (1.0 - mu_s * mu_s), 0.0));
+  if (!(s > 1e-12)) return 0.0;
+  const double cos_phi = std::clamp((nu - mu * mu_s) / s, -1.0, 1.0);
+  return 0.5 * (1.0 - cos_phi);
+}
+
+double scattering_nu_from_x(double mu, double mu_s, double x) {
+  mu = clamp_cosine(mu);
+  mu_s = clamp_cosine(mu_s);
+  const double s = std::sqrt(std::max((1.0 - mu * mu) * (1.0 - mu_s * mu_s), 0.0));
+  return clamp_cosine(mu * mu_s + s * (1.0 - 2.0 * std::clamp(x, 0.0, 1.0)));
+}
+
+double ray_length_factor(double bottom_radius, double top_radius, double d) {
+  return -std::expm1(-std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius));
+}
+
+glm::dvec2 sun_angle_index(double bottom_radius, double top_radius, double mu_s_min, double r, double mu_s,
+                           int mu_s_texels, int r_texels) {
+  const double H = shell_h(bottom_radius, top_radius);
+  const double x_r = std::clamp(rho_of(bottom_radius, clamp_radius(r, bottom_radius, top_radius)) / H, 0.0, 1.0);
+  const double x_mu_s = std::clamp((mu_s - mu_s_min) / (1.0 - mu_s_min), 0.0, 1.0);
+  return {x_mu_s * (mu_s_texels - 1), x_r * (r_texels - 1)};
+}
+
+void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double mu_s_min, glm::dvec2 index,
+                                 int mu_s_texels, int r_texels, double& r, double& mu_s) {
+  const double x_mu_s = std::clamp(index.x / (mu_s_texels - 1), 0.0, 1.0);
+  const double x_r = std::clamp(index.y / (r_texels - 1), 0.0, 1.0);
+  const double rho = x_r * shell_h(bottom_radius, top_radius);
+  r = clamp_radius(std::sqrt(rho * rho + bottom_radius * bottom_radius), bottom_radius, top_radius);
+  mu_s = clamp_cosine(mu_s_min + x_mu_s * (1.0 - mu_s_min));
+}
+
+}  // namespace atmolut

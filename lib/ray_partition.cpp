@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "atmolut/geometry.h"
+#include "quadrature.h"
 
 namespace atmolut::detail {
 
@@ -78,6 +79,70 @@ std::vector<double> ray_panel_edges(const AtmosphereParams& params, double r, do
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   return edges;
+}
+
+void add_shadow_crossings(double bottom_radius, double r, double mu, double mu_s, double nu, double d,
+                          std::vector<double>& edges) {
+  // Squared distance to the sun axis: (1 - nu^2) t^2 + 2 r (mu - mu_s nu) t + r^2 (1 - mu_s^2) = R_g^2.
+  const double a = (1.0 - nu) * (1.0 + nu);
+  const double b = r * (mu - mu_s * nu);
+  const double c = r * r * (1.0 - mu_s) * (1.0 + mu_s) - bottom_radius * bottom_radius;
+  const double disc = b * b - a * c;
+  if (!(a > 0.0) || disc < 0.0) return;
+  const double q = -b - std::copysign(std::sqrt(disc), b);
+  const double roots[2] = {q / a, q != 0.0 ? c / q : 0.0};
+  for (double t : roots)
+    if (t > 0.0 && t < d) edges.push_back(t);
+}
+
+void add_graded_ray_nodes(const AtmosphereParams& params, double r, double mu, double t_a, double t_b,
+                          const GaussLegendre& rule, std::vector<RayNode>& nodes) {
+  if (!(t_b > t_a)) return;
+  const double dh = density_altitude_scale(params);
+  struct Piece {
+    double t_low, t_far;  // lowest point of the piece, and its other end
+    double r0, mu0;       // radius and outward zenith cosine at the lowest point
+  };
+  Piece pieces[2];
+  int n_pieces = 0;
+  const double t_closest = -r * mu;
+  const double r_closest = r * std::sqrt(std::max(0.0, (1.0 - mu) * (1.0 + mu)));
+  auto outward_mu = [&](double t, double sign) {
+    const double r_t = radius_at(r, mu, t);
+    return std::max(sign * mu_at(r, mu, t, r_t), 0.0);
+  };
+  if (t_closest > t_a && t_closest < t_b) {
+    pieces[n_pieces++] = {t_closest, t_a, r_closest, 0.0};
+    pieces[n_pieces++] = {t_closest, t_b, r_closest, 0.0};
+  } else if (t_closest <= t_a) {
+    pieces[n_pieces++] = {t_a, t_b, radius_at(r, mu, t_a), outward_mu(t_a, 1.0)};
+  } else {
+    pieces[n_pieces++] = {t_b, t_a, radius_at(r, mu, t_b), outward_mu(t_b, -1.0)};
+  }
+  thread_local std::vector<double> kinks, cuts;
+  kinks.clear();
+  add_density_kink_crossings(params, r, mu, t_b, kinks);
+  for (int k = 0; k < n_pieces; ++k) {
+    const Piece& piece = pieces[k];
+    const double span = std::abs(piece.t_far - piece.t_low);
+    if (!(span > 0.0)) continue;
+    const double dir = piece.t_far > piece.t_low ? 1.0 : -1.0;
+    const double ell = distance_to_rise(piece.r0, piece.mu0, dh);
+    cuts.assign({0.0, span});
+    for (double t : kinks) {
+      const double s = (t - piece.t_low) * dir;
+      if (s > 0.0 && s < span) cuts.push_back(s);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    for (size_t j = 0; j + 1 < cuts.size(); ++j) {
+      const double u0 = std::log1p(cuts[j] / ell), u1 = std::log1p(cuts[j + 1] / ell);
+      const double half = 0.5 * (u1 - u0), mid = 0.5 * (u1 + u0);
+      for (size_t i = 0; i < rule.nodes.size(); ++i) {
+        const double u = mid + half * rule.nodes[i];
+        nodes.push_back({piece.t_low + dir * ell * std::expm1(u), rule.weights[i] * half * ell * std::exp(u)});
+      }
+    }
+  }
 }
 
 }  // namespace atmolut::detail

@@ -23,6 +23,25 @@ std::vector<double> ray_panel_edges(const AtmosphereParams& params, double r, do
 void add_density_kink_crossings(const AtmosphereParams& params, double r, double mu, double d,
                                 std::vector<double>& edges);
 
+// Adds the distances in (0, d) where the view ray (r, mu), with the sun at mu_s and nu = view .
+// sun, crosses the cylinder of radius bottom_radius around the sun axis: the candidates for
+// entering or leaving the planet's shadow (which of them are, a point test decides).
+void add_shadow_crossings(double bottom_radius, double r, double mu, double mu_s, double nu, double d,
+                          std::vector<double>& edges);
+
+// A quadrature node along a ray: distance t and weight (metres).
+struct RayNode {
+  double t, weight;
+};
+struct GaussLegendre;
+// Appends nodes integrating a density-weighted integrand over [t_a, t_b] of the ray (r, mu): the
+// interval is cut at the closest approach into pieces monotone in altitude, each piece at the
+// density kinks, and each piece is integrated outwards from its lowest point in
+// u = ln(1 + s / l) (s the distance from that point, l the distance over which the densest
+// component falls by e), so Gauss-Legendre in u samples the steep end densely.
+void add_graded_ray_nodes(const AtmosphereParams& params, double r, double mu, double t_a, double t_b,
+                          const GaussLegendre& rule, std::vector<RayNode>& nodes);
+
 // Adds the distances in (0, d) where the ray (r, mu) crosses the sphere of radius `radius`.
 void add_sphere_crossings(double r, double mu, double d, double radius, std::vector<double>& edges);
 

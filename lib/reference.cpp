@@ -71,20 +71,9 @@ RadianceTransmittance reference_single_scattering(const AtmosphereParams& params
   const ScatteringPhase scattering(params, seg.nu);
   const double r = seg.r, mu = seg.mu, mu_s = seg.mu_s, nu = seg.nu, length = seg.length;
   std::vector<double> edges = detail::ray_panel_edges(params, r, mu, length);
-  // Shadow boundary: where the view ray crosses the cylinder of radius R_g behind the planet,
-  // (1 - nu^2) t^2 + 2 r (mu - mu_s nu) t + r^2 (1 - mu_s^2) - R_g^2 = 0.
-  {
-    const double a = (1.0 - nu) * (1.0 + nu);
-    const double b = r * (mu - mu_s * nu);
-    const double c = r * r * (1.0 - mu_s) * (1.0 + mu_s) - params.bottom_radius * params.bottom_radius;
-    const double disc = b * b - a * c;
-    if (a > 0.0 && disc >= 0.0) {
-      const double q = -b - std::copysign(std::sqrt(disc), b);
-      for (double t : {q / a, q != 0.0 ? c / q : 0.0})
-        if (t > 0.0 && t < length) edges.push_back(t);
-    }
-    std::sort(edges.begin(), edges.end());
-  }
+  // Shadow boundary: where the view ray crosses the cylinder of radius R_g behind the planet.
+  detail::add_shadow_crossings(params.bottom_radius, r, mu, mu_s, nu, length, edges);
+  std::sort(edges.begin(), edges.end());
   edges = split_panels(edges, options.panel_split);
   auto integrand = [&](double t) -> Rgb {
     const double r_t = radius_at(r, mu, t);

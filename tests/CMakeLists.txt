@@ -4,12 +4,14 @@ include(GoogleTest)
 
 # One binary per label; gtest_discover_tests gives each test case its own CTest entry.
 add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_reference.cpp test_query.cpp
-  test_exr.cpp test_lut_unit.cpp)
+  test_exr.cpp test_half.cpp test_lut_unit.cpp)
 target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp)
+add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp)
 target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
+# Some accuracy tests check internal quadratures on synthetic tables.
+target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
 
 # The installed package works from a separate project: install to a scratch prefix, then

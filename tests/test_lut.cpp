@@ -38,7 +38,7 @@ class OpticalDepthAccuracy : public ::testing::TestWithParam<PresetBound> {};
 TEST_P(OpticalDepthAccuracy, TransmittanceAgainstReference) {
   const PresetBound bound = GetParam();
   const AtmosphereParams p = preset(bound.name);
-  const LutSet luts = bake(p);
+  const LutSet luts(p, bake_optical_depth_lut(p));  // the optical-depth table alone
   std::vector<RadialRay> rays = optical_depth_test_rays(p, 10000, 12345);
   const std::vector<RadialRay> hard = hard_radial_rays(p);
   rays.insert(rays.end(), hard.begin(), hard.end());
@@ -65,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, OpticalDepthAccuracy,
 TEST(OpticalDepthAccuracy, TransmittanceToSunDiskAgainstReference) {
   for (const char* name : {"earth", "seed", "mars"}) {
     const AtmosphereParams p = preset(name);
-    const LutSet luts = bake(p);
+    const LutSet luts(p, bake_optical_depth_lut(p));  // the optical-depth table alone
     std::vector<double> errors;
     for (double alt01 : {0.0, 0.001, 0.05, 0.3, 1.0}) {
       const double r = p.bottom_radius + alt01 * p.thickness();

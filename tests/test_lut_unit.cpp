@@ -50,6 +50,10 @@ TEST(OpticalDepthLut, ProgressCallbackCancels) {
   AtmosphereParams p = preset("earth");
   p.luts.transmittance_mu = 64;
   p.luts.transmittance_r = 64;
+  p.luts.scattering_nu = 2;
+  p.luts.scattering_mu_s = 4;
+  p.luts.scattering_mu = 8;
+  p.luts.scattering_r = 4;
   int calls_after_cancel = 0;
   bool cancelled = false;
   double last_fraction = -1.0;
@@ -88,6 +92,10 @@ TEST(OpticalDepthLut, VacuumAndZeroDensityGiveUnitTransmittance) {
   zero.ozone->absorption = Rgb(0.0);
   zero.luts.transmittance_mu = 16;
   zero.luts.transmittance_r = 8;
+  zero.luts.scattering_nu = 2;
+  zero.luts.scattering_mu_s = 4;
+  zero.luts.scattering_mu = 8;
+  zero.luts.scattering_r = 4;
   EXPECT_EQ(bake(zero).transmittance_to_top(zero.bottom_radius, 0.0), Rgb(1.0));
 }
 

@@ -50,7 +50,7 @@ Errors errors_of(const std::vector<AirSegment>& rays, const std::vector<Radiance
 TEST(Methods, SeedAndRaymarchConvergeToTheReference) {
   for (const char* name : {"earth", "seed", "mars"}) {
     const AtmosphereParams p = preset(name);
-    const LutSet luts = bake(p);
+    const LutSet luts(p, bake_optical_depth_lut(p));  // the optical-depth table alone
     const std::vector<AirSegment> rays = view_rays(p, 150);
     std::vector<RadianceTransmittance> ref;
     for (const auto& s : rays) ref.push_back(reference_single_scattering(p, s));
@@ -89,7 +89,7 @@ TEST(Methods, SeedMidpointRuleHasNoStepBias) {
 TEST(Methods, HardCasesStayFiniteEverywhere) {
   for (const char* name : {"earth", "seed", "mars"}) {
     AtmosphereParams p = preset(name);
-    const LutSet luts = bake(p);
+    const LutSet luts(p, bake_optical_depth_lut(p));  // the optical-depth table alone
     for (const auto& c : test::hard_cases(p)) {
       const AirSegment s = clip_to_atmosphere(c.ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
       const RadianceTransmittance results[] = {reference_single_scattering(p, s), seed_single_scattering(p, s),
@@ -143,7 +143,7 @@ TEST(Methods, ExtremeAtmospheresStayFinite) {
   for (AtmosphereParams& p : atmospheres) {
     p.luts.transmittance_mu = 64;
     p.luts.transmittance_r = 32;
-    const LutSet luts = bake(p);
+    const LutSet luts(p, bake_optical_depth_lut(p));  // the optical-depth table alone
     for (const auto& c : test::hard_cases(p)) {
       const AirSegment s = clip_to_atmosphere(c.ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
       for (const auto& r : {reference_single_scattering(p, s, {1e-7, 1}), seed_single_scattering(p, s),

@@ -78,9 +78,39 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
     }
   }
 
+  // ---- in-scatter bakes: each multiple-scattering mode, 2 threads, stages from the bake record
+  report << "\n## In-scatter bake, 2 threads (median of " << o.repeats << ")\n\n"
+         << "| multiple scattering | orders | total s | optical depth s | multiple s | 4D table s | irradiance s |\n"
+         << "|---|---|---|---|---|---|---|\n";
+  for (MultipleScattering mode : {MultipleScattering::none, MultipleScattering::fast, MultipleScattering::exact}) {
+    AtmosphereParams p = params;
+    p.scene.multiple_scattering = mode;
+    if (mode == MultipleScattering::exact) p.scene.orders = 4;
+    std::vector<double> total, od_s, ms_s, single_s, irr_s;
+    int orders = 1;
+    std::string name;
+    for (int k = 0; k < o.repeats; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const LutSet l = bake(p, BakeOptions{2, {}});
+      total.push_back(seconds_since(t0));
+      od_s.push_back(l.record().optical_depth_seconds);
+      ms_s.push_back(l.record().multiple_seconds);
+      single_s.push_back(l.record().single_seconds);
+      irr_s.push_back(l.record().irradiance_seconds);
+      orders = l.record().orders;
+      name = l.record().multiple_scattering;
+    }
+    std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
+                  orders == 0 ? "series" : std::to_string(orders).c_str(), median(total), median(od_s), median(ms_s),
+                  median(single_s), median(irr_s));
+    report << line;
+  }
+
   // ---- speed versus error, one thread, all methods on the same rays in one run
   const std::vector<AirSegment> rays = bench_rays(params, o.rays);
-  const LutSet luts = bake(params);
+  AtmosphereParams single_params = params;
+  single_params.scene.multiple_scattering = MultipleScattering::none;
+  const LutSet luts = bake(single_params);
   const ErrorSummary od = measure_transmittance_error(luts, optical_depth_test_rays(params, 4000, 7));
   std::vector<RadianceTransmittance> reference(rays.size());
   std::vector<double> ref_times;
@@ -119,6 +149,34 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
                   te.max, re.non_finite + te.non_finite);
     report << line;
   };
+  row("lut", "4D table + direct twilight/segments", [&](const AirSegment& s) { return luts.radiance_along(s); });
+  {
+    // The table alone: the subset of whole rays the 4D table answers (sun at least 6 degrees up
+    // along the ray), against the other methods on the same subset.
+    std::vector<size_t> subset;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const AirSegment& s = rays[i];
+      const double full = distance_to_nearest_boundary(s.r, s.mu, params.bottom_radius, params.top_radius, s.ray_hits_ground);
+      if (s.length >= full * (1.0 - 1e-9) && !luts.uses_direct_single(s)) subset.push_back(i);
+    }
+    std::vector<RadianceTransmittance> results(subset.size());
+    std::vector<double> times;
+    for (int k = 0; k < std::max(o.repeats, 3); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (size_t j = 0; j < subset.size(); ++j) results[j] = luts.radiance_along(rays[subset[j]]);
+      times.push_back(seconds_since(t0) / static_cast<double>(std::max<size_t>(subset.size(), 1)));
+    }
+    std::vector<double> radiance_errors, transmittance_errors;
+    for (size_t j = 0; j < subset.size(); ++j) {
+      radiance_errors.push_back(radiance_error(results[j].radiance, reference[subset[j]].radiance, p90));
+      transmittance_errors.push_back(transmittance_error(results[j].transmittance, reference[subset[j]].transmittance));
+    }
+    const ErrorSummary re = summarize_errors(radiance_errors), te = summarize_errors(transmittance_errors);
+    std::snprintf(line, sizeof line, "| lut (table only: %zu whole rays, sun >= 6 deg up) | 16 texels + transmittance | %.0f | %.2e | %.2e | %.2e | %.2e | %.2e | %.2e | %zu |\n",
+                  subset.size(), median(times) * 1e9, re.p50, re.p99, re.max, te.p50, te.p99, te.max,
+                  re.non_finite + te.non_finite);
+    report << line;
+  }
   row("seed", "30/20", [&](const AirSegment& s) { return seed_single_scattering(params, s, {30, 20}); });
   row("seed", "120/80", [&](const AirSegment& s) { return seed_single_scattering(params, s, {120, 80}); });
   for (int n : {8, 16, 30, 64, 128, 256})

@@ -36,4 +36,33 @@ std::vector<RadialRay> optical_depth_test_rays(const AtmosphereParams& params, i
 // Transmittance error of the LUT set's optical-depth table against the reference on those rays.
 ErrorSummary measure_transmittance_error(const LutSet& luts, const std::vector<RadialRay>& rays);
 
+// A view as a `query` row: camera altitude, view and sun zenith angles, azimuth from the sun
+// (radians), and an optional segment length (< 0: to the top or the ground).
+struct ViewAngles {
+  double altitude_m = 0.0, view_zenith = 0.0, sun_zenith = 0.0, azimuth = 0.0, distance_m = -1.0;
+  ViewRay ray(const AtmosphereParams& params) const;
+};
+
+// `count` views for the in-scatter tables, reproducible from `seed`, with suns down to
+// max_sun_zenith_deg: a third random (cameras from the ground to 1600 shell thicknesses out:
+// earth 1e8 m; a quarter of them on the ground), a third within 0.5 degrees of the horizon, a third in twilight (sun zenith 85 degrees
+// to the lowest sun), half of those near the horizon too.
+std::vector<ViewAngles> scattering_test_views(const AtmosphereParams& params, int count, std::uint64_t seed,
+                                              double max_sun_zenith_deg);
+
+// Views for multiple scattering against the Monte Carlo reference (issue targets): cameras on
+// the ground, at 1/6 and 5/6 of the shell's thickness and in space twice the thickness above the
+// top; the sun high (30 degrees), low (80) and set (96, or the preset's lowest sun if higher);
+// six view zenith angles at three azimuths each (72 views).
+std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& params);
+
+// Radiance and transmittance errors of one method over a set of views against reference values
+// (design.md's measures: P90 from the reference set).
+struct RadianceErrors {
+  ErrorSummary radiance, transmittance;
+  std::vector<double> per_row;  // radiance error per view
+};
+RadianceErrors compare_radiance(const std::vector<RadianceTransmittance>& values,
+                                const std::vector<RadianceTransmittance>& reference);
+
 }  // namespace atmolut

@@ -1,10 +1,16 @@
 #pragma once
 // Baked files (target atmolut::exr): one OpenEXR file per LUT plus DIR/manifest.json, as
-// design.md ("Baked files") lays them out. Every write goes to a temporary name in the same
-// folder and is renamed when whole, so an interrupted bake never leaves a file that loads and
-// never harms an older good one. Loading checks the kind, dimensions, format version and
-// parameter hash and throws atmolut::Error naming the file and what is wrong.
+// design.md ("Baked files") lays them out. The optical-depth table is always float32; the
+// in-scatter tables are float32 or float16 as params.luts.format says. A float16 file stores
+// each quantity multiplied by a power of two (header attribute atmolut.scale.<quantity>, also in
+// the manifest) that keeps it in the half range; loading divides it out again, and gives back
+// exactly the table that detail::round_quantities_to_half (lib/half_float.h) makes in memory.
+// Every write goes to a temporary name in the same folder and is renamed when whole, so an
+// interrupted bake never leaves a file that loads and never harms an older good one. Loading
+// checks the kind, dimensions, format version and parameter hash and throws atmolut::Error
+// naming the file and what is wrong.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,15 +33,22 @@ struct BakeReport {
 struct LutFileInfo {
   std::string path;
   int format_version = 0;
-  std::string kind;                   // "optical_depth"
-  std::string axes;                   // e.g. "mu=256,r=256"
+  std::string kind;                   // "optical_depth", "scattering", "irradiance", "multiple_transfer"
+  std::string axes;                   // e.g. "mu=256,r=256", "nu=8,mu_s=32,mu=128,r=32"
   std::string params_hash;            // 16 hex digits
   int width = 0, height = 0;
-  std::vector<std::string> channels;  // e.g. "rayleigh.column"
+  std::vector<std::string> channels;  // e.g. "rayleigh.column", "mie.R"
+  std::string format;                 // pixel type of the channels: "float32", "float16" or "mixed"
+  // The header's double attributes "atmolut.<name>" by name: the domain ("r_min", "r_max",
+  // "mu_s_min", "bottom_radius", "top_radius") and the float16 scales ("scale.<quantity>").
+  std::map<std::string, double> values;
 };
 
 // File names inside a baked folder.
 inline constexpr const char* kOpticalDepthFile = "optical_depth.exr";
+inline constexpr const char* kScatteringFile = "scattering.exr";
+inline constexpr const char* kIrradianceFile = "irradiance.exr";
+inline constexpr const char* kMultipleTransferFile = "multiple_transfer.exr";
 inline constexpr const char* kManifestFile = "manifest.json";
 
 // Writes one optical-depth EXR (float32, one channel "<component>.column" per modelled
@@ -46,9 +59,34 @@ void write_optical_depth_exr(const OpticalDepthLut& lut, const AtmosphereParams&
 OpticalDepthLut read_optical_depth_exr(const std::string& path, const AtmosphereParams& params);
 LutFileInfo read_lut_file_info(const std::string& path);
 
-// Writes every LUT of the set and manifest.json into `dir` (created if missing).
+// Writes one 4D scattering EXR (kind "scattering", axes "nu=..,mu_s=..,mu=..,r=..", width =
+// nu * mu_s, height = r * mu, x = nu_i * N_mu_s + mu_s_i, y = r_i * N_mu + mu_i; channels
+// "<quantity>.R/G/B" per held quantity; the domain as double attributes atmolut.bottom_radius,
+// atmolut.top_radius, atmolut.r_min, atmolut.r_max, atmolut.mu_s_min). Refuses a table whose
+// sizes or radii differ from `params` (r is 1 for a table of one altitude) or holds a value that
+// is not finite and >= 0.
+void write_scattering_exr(const ScatteringLut& lut, const AtmosphereParams& params, const std::string& path);
+// Reads it back and checks it against `params` (kind, version, axes, channels, pixel type, hash,
+// radii). The quantities are those the file holds; r must be params.luts.scattering_r, or 1 when
+// the file's domain is one altitude.
+ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParams& params);
+
+// Writes one 2D table over (r, mu_s) (kind "irradiance" or "multiple_transfer" as table.kind()
+// says; axes "mu_s=..,r=..", width = mu_s texels, height = r texels; channels "<kind>.R/G/B";
+// double attributes atmolut.bottom_radius, atmolut.top_radius, atmolut.mu_s_min). An irradiance
+// table must have params.luts.irradiance_{mu_s,r} texels.
+void write_sun_angle_exr(const SunAngleTable& table, const AtmosphereParams& params, const std::string& path);
+// Reads it back and checks it against `params` and `kind`. Irradiance sizes must be
+// params.luts.irradiance_{mu_s,r}; a multiple_transfer table's come from its file (the
+// parameters have no size for it; load_lut_set checks them against the manifest).
+SunAngleTable read_sun_angle_exr(const std::string& path, const AtmosphereParams& params, SunAngleTableKind kind);
+
+// Writes every LUT of the set and manifest.json into `dir` (created if missing). Table files of
+// earlier bakes that this set does not hold are removed once the new manifest is in place.
 void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport& report = {});
-// Loads a folder written by write_lut_set; the parameters come from its manifest.
+// Loads a folder written by write_lut_set; the parameters come from its manifest, the in-scatter
+// tables (those it lists) and the BakeRecord too. Each table file is checked against the
+// parameters and against its manifest entry (kind, axes, channels, format, domain).
 LutSet load_lut_set(const std::string& dir);
 // The same, and throws unless the folder was baked for exactly `expected`.
 LutSet load_lut_set(const std::string& dir, const AtmosphereParams& expected);

@@ -1,20 +1,37 @@
 #pragma once
 // A baked set of LUTs with the atmosphere they were made for, and the evaluation functions that
 // read them (the same formulas the shaders use).
+#include <optional>
+
 #include "atmolut/bake.h"
+#include "atmolut/geometry.h"
 #include "atmolut/optical_depth_lut.h"
 #include "atmolut/params.h"
 #include "atmolut/physics.h"
+#include "atmolut/scattering_lut.h"
 
 namespace atmolut {
 
+// The in-scatter tables of a set; which are present follows what the scene declared.
+struct InScatterTables {
+  std::optional<ScatteringLut> scattering;              // single (rayleigh, mie) and multiple, 4D
+  std::optional<SunAngleTable> irradiance;              // sky irradiance on a horizontal surface
+  std::optional<SunAngleTable> multiple_transfer;       // fast mode: Psi_ms over (r, mu_s)
+  BakeRecord record;
+};
+
 class LutSet {
  public:
-  LutSet(AtmosphereParams params, OpticalDepthLut optical_depth);
+  LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables = {});
 
   const AtmosphereParams& params() const { return params_; }
   const OpticalDepthLut& optical_depth() const { return optical_depth_; }
   const Extinction& extinction() const { return extinction_; }
+  const std::optional<ScatteringLut>& scattering() const { return tables_.scattering; }
+  const std::optional<SunAngleTable>& irradiance() const { return tables_.irradiance; }
+  const std::optional<SunAngleTable>& multiple_transfer() const { return tables_.multiple_transfer; }
+  const BakeRecord& record() const { return tables_.record; }
+  BakeRecord& mutable_record() { return tables_.record; }
 
   // Transmittance from (r, mu) to the top (a ray that does not hit the ground).
   Rgb transmittance_to_top(double r, double mu) const;
@@ -25,13 +42,39 @@ class LutSet {
   // Transmittance to the sun averaged over its disk; the part below the horizon gives 0.
   Rgb transmittance_to_sun(double r, double mu_s) const;
 
+  // In-scattered radiance (all baked orders) and transmittance along an air segment: to the top
+  // or the ground from the 4D table, or to a point on the ray (aerial perspective). A segment cut
+  // short is the difference of two table lookups where that is well conditioned and a short
+  // integration of the in-scatter sources (single scattering exactly, with the planet's shadow;
+  // multiple scattering from the baked sources) where it is not, so it is never negative and has
+  // no stripe at the horizon.
+  RadianceTransmittance radiance_along(const AirSegment& segment) const;
+  // The same for a world-space view ray: a camera on the ground, in the air or in space (a ray
+  // that misses the atmosphere gives radiance 0, transmittance 1).
+  RadianceTransmittance sky(const ViewRay& ray, const glm::dvec3& planet_center = glm::dvec3(0.0)) const;
+  // Direct sunlight on a horizontal surface at radius r (disk-averaged transmittance, the part
+  // of the disk below the horizon hidden), in units of solar_irradiance.
+  Rgb sun_irradiance(double r, double mu_s) const;
+  // Skylight on a horizontal surface at radius r (all baked orders).
+  Rgb sky_irradiance(double r, double mu_s) const;
+  // Whether radiance_along integrates this segment's single scattering directly (twilight, or a
+  // segment cut short) instead of reading the 4D table.
+  bool uses_direct_single(const AirSegment& segment) const;
+  // Whether (r, mu_s) lies inside what the 4D table covers; outside, lookups are clamped to its edge.
+  bool in_scattering_domain(double r, double mu_s) const;
+  // Radiance for unit solar irradiance from the 4D table for a whole ray (phase functions applied).
+  Rgb table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const;
+  // The table's multiple scattering (orders >= 2) alone, unit solar irradiance.
+  Rgb table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const;
+
  private:
   AtmosphereParams params_;
   OpticalDepthLut optical_depth_;
   Extinction extinction_;
+  InScatterTables tables_;
 };
 
-// Bakes every table the parameters' scene needs (so far: the optical-depth LUT).
+// Bakes every table the parameters' scene needs.
 LutSet bake(const AtmosphereParams& params, const BakeOptions& options = {});
 
 }  // namespace atmolut

@@ -22,3 +22,54 @@ void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dv
                                 int r_texels, double& r, double& mu);
 
 }  // namespace atmolut
+
+namespace atmolut {
+
+struct ScatteringDomain;
+
+// ---- The 4D scattering table over (r, mu, mu_s, nu) (scattering_lut.h), "atmolut-scattering-v1".
+// Each axis maps to a unit coordinate x in [0, 1]; texel i of n sits at x = i / (n - 1) (the
+// texel-centre rule in index space), except mu, whose two halves are laid out as Bruneton 2017's.
+//
+// r: x_r = (rho - rho_min) / (rho_max - rho_min), rho = sqrt(r^2 - R_g^2), over the domain's
+//    radii (0 when the table covers one altitude).
+double scattering_x_r(const ScatteringDomain& domain, double r);
+double scattering_r_from_x(const ScatteringDomain& domain, double x_r);
+// mu: as a texel-index position in [0, n_mu - 1]. Rays that hit the ground use the lower half
+//    [0, n_mu/2 - 1] (index n_mu/2 - 1 straight down, 0 at the horizon), by the distance to the
+//    ground over [r - R_g, rho]; rays that reach the top use the upper half [n_mu/2, n_mu - 1]
+//    (n_mu/2 straight up, n_mu - 1 at the horizon), by the distance to the top over
+//    [R_t - r, rho + H]. The half is chosen by ray_hits_ground, decided once by the caller:
+//    filtering never crosses the horizon.
+double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
+                           int mu_texels);
+// The inverse for a texel-index position inside one half; sets ray_hits_ground from the half.
+double scattering_mu_from_index(double bottom_radius, double top_radius, double r, double mu_index, int mu_texels,
+                                bool& ray_hits_ground);
+// mu_s: Bruneton 2017's, dense near the horizon: with d the distance from the ground to the top
+//    towards the sun, a = (d - d_min) / (H - d_min), A the same for mu_s_min,
+//    x = max(1 - a / A, 0) / (1 + a).
+double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s);
+double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x_mu_s);
+// nu, as the view's azimuth about the zenith relative to the sun: x = (1 - cos phi) / 2 with
+//    nu = mu mu_s + sqrt((1 - mu^2)(1 - mu_s^2)) cos phi, so every slice lies inside the range of
+//    nu that mu and mu_s allow (Bruneton's (1 + nu) / 2 leaves most slices outside it when the
+//    view or the sun is high). A nu outside that range is clamped into it.
+double scattering_x_nu(double mu, double mu_s, double nu);
+double scattering_nu_from_x(double mu, double mu_s, double x_nu);
+
+// The factor the 4D radiance tables divide their light by: 1 - exp(-d / l) for a ray of length d
+// to the top or the ground, l = (R_t - R_g) / 8. Short rays carry light in proportion to their
+// length and long ones saturate; the quotient is smooth in both.
+double ray_length_factor(double bottom_radius, double top_radius, double d);
+
+// ---- The 2D tables over (r, mu_s) (irradiance, multiple_transfer): x_r = rho / H over the shell
+// (dense near the ground, where the Mie haze makes the light change within a kilometre; affine
+// in r was 9 % off at 2 km), affine in mu_s over [mu_s_min, 1]; blended in log space like the 4D
+// table. Returns texel-index positions (x: mu_s axis, y: r axis).
+glm::dvec2 sun_angle_index(double bottom_radius, double top_radius, double mu_s_min, double r, double mu_s,
+                           int mu_s_texels, int r_texels);
+void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double mu_s_min, glm::dvec2 index,
+                                 int mu_s_texels, int r_texels, double& r, double& mu_s);
+
+}  // namespace atmolut

@@ -51,4 +51,10 @@ struct ScatteringPhase {
 
 Rgb exp_neg(const Rgb& optical_depth);
 
+// Radiance (units of solar_irradiance per steradian) and transmittance along a ray.
+struct RadianceTransmittance {
+  Rgb radiance{0.0};
+  Rgb transmittance{1.0};
+};
+
 }  // namespace atmolut

@@ -14,12 +14,6 @@ struct ReferenceOptions {
   int panel_split = 1;     // each initial panel cut into this many (a "halved step" test uses 2)
 };
 
-// Radiance (units of solar_irradiance per steradian) and transmittance along a ray.
-struct RadianceTransmittance {
-  Rgb radiance{0.0};
-  Rgb transmittance{1.0};
-};
-
 // Column density of each component along the segment from (r, mu) over distance d (in the air).
 Columns reference_columns(const AtmosphereParams& params, double r, double mu, double d,
                           const ReferenceOptions& options = {});

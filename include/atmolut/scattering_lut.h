@@ -1,0 +1,119 @@
+#pragma once
+// The in-scatter tables: the 4D scattering table over (r, mu, mu_s, nu), stored as a 3D texture of
+// stacked slices, and the small 2D tables over (r, mu_s) (sky irradiance, the multiple-scattering
+// transfer of the fast mode). Values are for unit solar irradiance; the parametrizations are in
+// parametrization.h (the one written specification the shaders follow).
+#include <string>
+#include <vector>
+
+#include "atmolut/params.h"
+
+namespace atmolut {
+
+// What a 4D table holds, per texel and colour channel:
+//   rayleigh, mie: single-scattered light of that component without its phase function (applied
+//                  per pixel, so the Mie forward peak stays sharp);
+//   multiple:      orders >= 2 (with ground-reflected light), angular dependence included.
+enum class ScatteringQuantity { rayleigh = 0, mie = 1, multiple = 2 };
+// "rayleigh", "mie", "multiple": the EXR channel prefix.
+const char* quantity_name(ScatteringQuantity q);
+
+// The part of the shell and the suns a 4D table covers (design.md "scene"): radii [r_min, r_max]
+// (equal: one altitude, a 3D table) and sun cosines down to mu_s_min.
+struct ScatteringDomain {
+  double bottom_radius = 0.0, top_radius = 0.0;
+  double r_min = 0.0, r_max = 0.0;
+  double mu_s_min = -0.2;
+};
+
+struct ScatteringSizes {
+  int nu = 4, mu_s = 16, mu = 256, r = 64;
+};
+
+class ScatteringLut {
+ public:
+  ScatteringLut() = default;
+  // texels: value index ((y * width + x) * quantities + q) * 3 + c, with x = nu_i * N_mu_s + mu_s_i
+  // and y = r_i * N_mu + mu_i (design.md, "Baked files"). Throws Error if the sizes do not match.
+  // normalized: texels hold light divided by ray_length_factor() of their ray, which lookup()
+  // multiplies back (true for every radiance table; false for the bake's scattering-density
+  // tables).
+  ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std::vector<ScatteringQuantity> quantities,
+                std::vector<float> texels, bool normalized = true);
+
+  const ScatteringDomain& domain() const { return domain_; }
+  const ScatteringSizes& sizes() const { return sizes_; }
+  const std::vector<ScatteringQuantity>& quantities() const { return quantities_; }
+  const std::vector<float>& texels() const { return texels_; }
+  int width() const { return sizes_.nu * sizes_.mu_s; }
+  int height() const { return sizes_.r * sizes_.mu; }
+  // Index of a quantity in the texel, or -1 when the table does not hold it.
+  int quantity_index(ScatteringQuantity q) const;
+  bool normalized() const { return normalized_; }
+
+  // Every quantity at (r, mu, mu_s, nu), interpolated (parametrization.h); ray_hits_ground is
+  // decided once by the caller and picks the half of the mu axis. out has quantities().size()
+  // entries. Arguments outside the domain are clamped to its edge.
+  //
+  //
+  // Two departures from a plain multilinear blend (parametrization.h, "atmolut-scattering-v1"):
+  // the texels are blended in log space (twilight light falls exponentially as the sun sets, and
+  // a linear blend leaked it into the planet's shadow), and the light is stored divided by
+  // ray_length_factor (short rays, to the ground just below or to the top just above, carry
+  // light in proportion to their length, which the r axis does not resolve: interpolating the
+  // light itself doubled it 15 m above the ground).
+  void lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const;
+
+ private:
+  ScatteringDomain domain_;
+  ScatteringSizes sizes_;
+  std::vector<ScatteringQuantity> quantities_;
+  std::vector<float> texels_;
+  std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
+  bool normalized_ = true;
+};
+
+// What a 2D table over (r, mu_s) holds.
+enum class SunAngleTableKind {
+  sky_irradiance,          // irradiance of the sky (all modelled orders) on a horizontal surface
+  multiple_transfer,       // fast mode: Psi_ms (Hillaire 2020), per unit scattering coefficient
+};
+const char* table_kind_name(SunAngleTableKind kind);  // "irradiance", "multiple_transfer"
+
+// RGB over (r, mu_s), width = mu_s texels, height = r texels (parametrization.h: rho-uniform in r
+// over the whole shell, affine in mu_s over [mu_s_min, 1], texel-centre rule), blended in log
+// space: twilight light falls by decades across a few texels.
+class SunAngleTable {
+ public:
+  SunAngleTable() = default;
+  // texels: ((r_i * mu_s_texels + mu_s_i) * 3 + c). Throws Error if the sizes do not match.
+  SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min, int mu_s_texels,
+                int r_texels, std::vector<float> texels);
+
+  SunAngleTableKind kind() const { return kind_; }
+  double bottom_radius() const { return bottom_radius_; }
+  double top_radius() const { return top_radius_; }
+  double mu_s_min() const { return mu_s_min_; }
+  int mu_s_texels() const { return mu_s_texels_; }
+  int r_texels() const { return r_texels_; }
+  const std::vector<float>& texels() const { return texels_; }
+
+  // Bilinear lookup (in log space), clamped to the table's edges.
+  Rgb lookup(double r, double mu_s) const;
+
+ private:
+  SunAngleTableKind kind_ = SunAngleTableKind::sky_irradiance;
+  double bottom_radius_ = 0.0, top_radius_ = 0.0, mu_s_min_ = -1.0;
+  int mu_s_texels_ = 0, r_texels_ = 0;
+  std::vector<float> texels_;
+  std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
+};
+
+// What a bake modelled and what it cost, for the manifest.
+struct BakeRecord {
+  std::string multiple_scattering = "none";  // "none" | "fast" | "exact"
+  int orders = 1;                             // scattering orders in the tables (fast: "geometric series" = 0)
+  double optical_depth_seconds = 0.0, single_seconds = 0.0, multiple_seconds = 0.0, irradiance_seconds = 0.0;
+};
+
+}  // namespace atmolut

@@ -1,0 +1,606 @@
+#include "scattering_bake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "atmolut/geometry.h"
+#include "atmolut/parametrization.h"
+#include "parallel.h"
+#include "quadrature.h"
+#include "ray_partition.h"
+
+namespace atmolut::detail {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Gauss-Legendre points per monotone piece of a ray. Single scattering is cut at the shadow's
+// edges and the closest approach, so each piece's integrand is smooth; 8 points per piece keep
+// the quadrature well below the table's interpolation error (measured in test_scattering).
+constexpr int kRayNodes = 8;
+
+const GaussLegendre& ray_rule() {
+  static const GaussLegendre rule(kRayNodes);
+  return rule;
+}
+
+Rgb scattering_coefficient(const AtmosphereParams& params, const Columns& densities) {
+  Rgb s(0.0);
+  if (params.rayleigh) s += params.rayleigh->scattering * densities[ComponentId::rayleigh];
+  if (params.mie) s += params.mie->scattering * densities[ComponentId::mie];
+  return s;
+}
+
+
+// Gauss-Legendre directions over the sphere, split at the horizon of radius r so that no node
+// straddles the jump between sky and ground radiance; azimuth phi about the zenith from the
+// sun's vertical plane. Weights are solid angles (sum 4 pi).
+struct Direction {
+  double mu, sin_theta, cos_phi, sin_phi, weight;
+  bool hits_ground;
+};
+void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_count, bool upper_hemisphere_only,
+                       std::vector<Direction>& out) {
+  const GaussLegendre rule(mu_per_part);
+  out.clear();
+  const double mu_h = upper_hemisphere_only ? 0.0 : horizon_mu(r, bottom_radius);
+  auto add_part = [&](double lo, double hi, bool hits) {
+    const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+    for (size_t i = 0; i < rule.nodes.size(); ++i) {
+      const double mu = mid + half * rule.nodes[i];
+      const double sin_theta = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+      for (int k = 0; k < phi_count; ++k) {
+        const double phi = (k + 0.5) * 2.0 * kPi / phi_count;
+        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), rule.weights[i] * half * 2.0 * kPi / phi_count, hits});
+      }
+    }
+  };
+  if (!upper_hemisphere_only) add_part(-1.0, mu_h, true);
+  add_part(upper_hemisphere_only ? 0.0 : mu_h, 1.0, false);
+}
+
+double sun_nu(double mu, double sin_theta, double cos_phi, double mu_s) {
+  return clamp_cosine(mu * mu_s + sin_theta * std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s)) * cos_phi);
+}
+
+// The (r, mu, hits_ground) of row y of a 4D table, and its radius.
+struct TableRow {
+  double r, mu, d;
+  bool hits_ground;
+  double scale;  // what the texels of the row store per unit light: 1 / ray_length_factor
+};
+TableRow table_row(const ScatteringDomain& domain, const ScatteringSizes& sizes, int y) {
+  const int r_i = y / sizes.mu, mu_i = y % sizes.mu;
+  TableRow row;
+  row.r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+  row.mu = scattering_mu_from_index(domain.bottom_radius, domain.top_radius, row.r, mu_i, sizes.mu, row.hits_ground);
+  row.d = distance_to_nearest_boundary(row.r, row.mu, domain.bottom_radius, domain.top_radius, row.hits_ground);
+  // Stored divided by ray_length_factor (ScatteringLut::lookup). On the ground row looking down
+  // and the top row looking up rays have length 0; their quotient is the limit of a ray a
+  // millionth of the shell long.
+  row.d = std::max(row.d, 1e-6 * (domain.top_radius - domain.bottom_radius));
+  row.scale = 1.0 / ray_length_factor(domain.bottom_radius, domain.top_radius, row.d);
+  return row;
+}
+double table_mu_s(const ScatteringDomain& domain, const ScatteringSizes& sizes, int mu_s_i) {
+  return scattering_mu_s_from_x(domain.bottom_radius, domain.top_radius, domain.mu_s_min, double(mu_s_i) / (sizes.mu_s - 1));
+}
+double table_nu(const ScatteringSizes& sizes, double mu, double mu_s, int nu_i) {
+  return scattering_nu_from_x(mu, mu_s, double(nu_i) / (sizes.nu - 1));
+}
+
+// Nodes over the whole ray with what does not depend on the sun: radius, scattering
+// coefficient and transmittance back to the start.
+struct CachedNode {
+  double t, weight, r_t;
+  Rgb scattering, to_start;
+};
+void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hits, std::vector<CachedNode>& out) {
+  const AtmosphereParams& p = base.params();
+  thread_local std::vector<RayNode> nodes;
+  nodes.clear();
+  out.clear();
+  add_graded_ray_nodes(p, r, mu, 0.0, d, ray_rule(), nodes);
+  const OpticalDepthLut& od = base.optical_depth();
+  const Columns start = od.ray_start_column(r, mu, hits);
+  for (const RayNode& n : nodes) {
+    const double r_t = radius_at(r, mu, n.t);
+    out.push_back({n.t, n.weight, r_t,
+                   scattering_coefficient(p, densities_at_altitude(p, r_t - p.bottom_radius)),
+                   base.extinction().transmittance(od.column_along_from(start, r, mu, n.t, hits))});
+  }
+}
+
+// Ground irradiance per unit solar irradiance as a function of mu_s, sampled at K points over [-1, 1].
+constexpr int kGroundMuS = 256;
+double ground_mu_s(int j) { return -1.0 + 2.0 * j / (kGroundMuS - 1); }
+Rgb ground_lookup(const std::vector<Rgb>& e, double mu_s) {
+  const double x = std::clamp((mu_s + 1.0) * 0.5 * (kGroundMuS - 1), 0.0, double(kGroundMuS - 1));
+  const int i0 = std::min(static_cast<int>(x), kGroundMuS - 2);
+  const double w = x - i0;
+  return e[i0] * (1.0 - w) + e[i0 + 1] * w;
+}
+
+// Irradiance on a horizontal surface at radius r from the radiance radiance(mu, nu) of the upper
+// hemisphere.
+template <class Radiance>
+Rgb hemisphere_irradiance(double mu_s, const std::vector<Direction>& dirs, Radiance&& radiance) {
+  Rgb e(0.0);
+  for (const Direction& d : dirs)
+    e += radiance(d.mu, sun_nu(d.mu, d.sin_theta, d.cos_phi, mu_s)) * (d.weight * d.mu);
+  return e;
+}
+
+}  // namespace
+
+bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d) {
+  // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) anywhere on
+  // the segment, or the segment passing through the cylinder of radius R_g + half the shell's
+  // thickness behind the terminator. There a 4D table cannot follow the light: it falls by
+  // decades as the sun sets and the shadow's edge sweeps along the ray.
+  constexpr double kMuSTwilight = 0.15;
+  const double radius = params.bottom_radius + 0.5 * params.thickness();
+  {
+    double min_mu_s = mu_s;
+    const double r_d = radius_at(r, mu, d);
+    min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, d, r_d));
+    const double t_c = -r * mu;
+    if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
+    if (min_mu_s < kMuSTwilight) return true;
+  }
+  // The start inside the band?
+  if (mu_s < 0.0 && r * r * (1.0 - mu_s) * (1.0 + mu_s) < radius * radius) return true;
+  thread_local std::vector<double> crossings;
+  crossings.clear();
+  add_shadow_crossings(radius, r, mu, mu_s, nu, d, crossings);
+  for (double t : crossings)
+    if (r * mu_s + t * nu < 0.0) return true;
+  return false;
+}
+
+Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
+                   double nu, bool ray_hits_ground) {
+  Rgb q[3];
+  table.lookup(r, mu, mu_s, nu, ray_hits_ground, q);
+  Rgb out(0.0);
+  const auto& quantities = table.quantities();
+  for (size_t i = 0; i < quantities.size(); ++i) {
+    switch (quantities[i]) {
+      case ScatteringQuantity::rayleigh: out += q[i] * rayleigh_phase(nu); break;
+      case ScatteringQuantity::mie: out += q[i] * component_phase(*params.mie, nu); break;
+      case ScatteringQuantity::multiple: out += q[i]; break;
+    }
+  }
+  return out;
+}
+
+PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
+                                             bool ray_hits_ground) {
+  PhaseFreeSingle out;
+  const AtmosphereParams& p = base.params();
+  if (!(d > 0.0) || (!p.rayleigh && !p.mie)) return out;
+  const double R_g = p.bottom_radius;
+  thread_local std::vector<double> cuts;
+  thread_local std::vector<RayNode> nodes;
+  cuts.assign({0.0, d});
+  // Integrate only the lit pieces: a quadrature across the shadow's edge would smear the step.
+  add_shadow_crossings(R_g, r, mu, mu_s, nu, d, cuts);
+  std::sort(cuts.begin(), cuts.end());
+  const OpticalDepthLut& od = base.optical_depth();
+  const Columns start = od.ray_start_column(r, mu, ray_hits_ground);
+  Rgb sr(0.0), sm(0.0);
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const double a = cuts[k], b = cuts[k + 1];
+    if (!(b > a)) continue;
+    const double tm = 0.5 * (a + b);
+    const double r_m = radius_at(r, mu, tm);
+    if (ray_intersects_ground(clamp_radius(r_m, R_g, p.top_radius), mu_s_at(r, mu_s, nu, tm, r_m), R_g)) continue;
+    nodes.clear();
+    add_graded_ray_nodes(p, r, mu, a, b, ray_rule(), nodes);
+    for (const RayNode& n : nodes) {
+      const double r_t = radius_at(r, mu, n.t);
+      const double r_c = clamp_radius(r_t, R_g, p.top_radius);
+      const double mu_s_t = mu_s_at(r, mu_s, nu, n.t, r_t);
+      if (ray_intersects_ground(r_c, mu_s_t, R_g)) continue;
+      const Columns path = od.column_to_top(r_c, mu_s_t) + od.column_along_from(start, r, mu, n.t, ray_hits_ground);
+      const Rgb t = base.extinction().transmittance(path) * n.weight;
+      const Columns dens = densities_at_altitude(p, r_t - R_g);
+      sr += t * dens[ComponentId::rayleigh];
+      sm += t * dens[ComponentId::mie];
+    }
+  }
+  if (p.rayleigh) out.rayleigh = sr * p.rayleigh->scattering;
+  if (p.mie) out.mie = sm * p.mie->scattering;
+  return out;
+}
+
+Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
+                                double nu, double d, bool ray_hits_ground) {
+  thread_local std::vector<CachedNode> cached;
+  cache_ray_nodes(base, r, mu, d, ray_hits_ground, cached);
+  Rgb ms(0.0);
+  for (const CachedNode& n : cached) ms += n.scattering * transfer.lookup(n.r_t, mu_s_at(r, mu_s, nu, n.t, n.r_t)) * n.to_start * n.weight;
+  return ms;
+}
+
+SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options) {
+  const AtmosphereParams& p = base.params();
+  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  std::vector<float> texels(size_t(mu_s_texels) * r_texels * 3);
+  parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
+    std::vector<Direction> dirs;
+    std::vector<CachedNode> cached;
+    for (int mi = 0; mi < mu_s_texels; ++mi) {
+      double r, mu_s;
+      sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
+      // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the second-order light is smooth.
+      sphere_directions(r, R_g, 6, 8, false, dirs);
+      Rgb l2(0.0), f_ms(0.0);
+      for (const Direction& dir : dirs) {
+        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+        const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
+        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground);
+        Rgb lf = (single.rayleigh + single.mie) / (4.0 * kPi);  // isotropic phase (Hillaire 2020, eq. 6)
+        if (dir.hits_ground) {
+          const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
+          const Rgb t = base.transmittance_along(r, dir.mu, d, true);
+          lf += t * base.transmittance_to_point_sun(R_g, mu_s_g) * (std::max(mu_s_g, 0.0) / kPi) * p.ground_albedo;
+        }
+        // Fraction of isotropic unit light transferred back to the point (eq. 8).
+        cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
+        Rgb transfer(0.0);
+        for (const CachedNode& n : cached) transfer += n.scattering * n.to_start * n.weight;
+        const double w = dir.weight / (4.0 * kPi);
+        l2 += lf * w;
+        f_ms += transfer * w;
+      }
+      // Sum of the geometric series 1 + f + f^2 + ...; f -> 1 only for extreme coefficients,
+      // where the approximation fails anyway (capped so the table stays finite).
+      for (int c = 0; c < 3; ++c) {
+        const double psi = l2[c] / (1.0 - std::min(f_ms[c], 0.999));
+        texels[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(psi);
+      }
+    }
+  });
+  return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels, std::move(texels));
+}
+
+ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
+                              const MultipleSource& multiple, const BakeOptions& options, const char* stage) {
+  const AtmosphereParams& p = base.params();
+  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  std::vector<ScatteringQuantity> quantities;
+  if (p.rayleigh) quantities.push_back(ScatteringQuantity::rayleigh);
+  if (p.mie) quantities.push_back(ScatteringQuantity::mie);
+  const bool with_multiple = multiple.transfer || multiple.table;
+  if (with_multiple) quantities.push_back(ScatteringQuantity::multiple);
+  const size_t nq = quantities.size();
+  const int width = sizes.nu * sizes.mu_s;
+  std::vector<float> texels(size_t(width) * sizes.r * sizes.mu * nq * 3);
+  const int source_multiple = multiple.table ? multiple.table->quantity_index(ScatteringQuantity::multiple) : -1;
+  const OpticalDepthLut& od = base.optical_depth();
+  parallel_for(sizes.r * sizes.mu, options, stage, [&](int y) {
+    const TableRow row = table_row(domain, sizes, y);
+    // The ray's nodes, densities and columns back to the camera do not depend on the sun: taken
+    // once per row. A texel whose ray crosses the shadow's edge is integrated piece by piece.
+    std::vector<RayNode> nodes;
+    add_graded_ray_nodes(p, row.r, row.mu, 0.0, row.d, ray_rule(), nodes);
+    const Columns start = od.ray_start_column(row.r, row.mu, row.hits_ground);
+    std::vector<double> r_t(nodes.size());
+    std::vector<Columns> to_start(nodes.size()), dens(nodes.size());
+    std::vector<Rgb> sigma_s(nodes.size()), t_start(nodes.size());
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      r_t[k] = radius_at(row.r, row.mu, nodes[k].t);
+      to_start[k] = od.column_along_from(start, row.r, row.mu, nodes[k].t, row.hits_ground);
+      dens[k] = densities_at_altitude(p, r_t[k] - R_g);
+      sigma_s[k] = scattering_coefficient(p, dens[k]);
+      t_start[k] = base.extinction().transmittance(to_start[k]);
+    }
+    std::vector<double> crossings;
+    for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
+      for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
+        const double mu_s = table_mu_s(domain, sizes, mu_s_i);
+        const double nu = table_nu(sizes, row.mu, mu_s, nu_i);
+        float* out = &texels[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * nq * 3];
+        crossings.clear();
+        add_shadow_crossings(R_g, row.r, row.mu, mu_s, nu, row.d, crossings);
+        bool edge_inside = false;
+        for (double t : crossings)
+          if (row.r * mu_s + t * nu < 0.0) edge_inside = true;  // behind the terminator's plane
+        PhaseFreeSingle single;
+        if (edge_inside) {
+          single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground);
+        } else {
+          Rgb sr(0.0), sm(0.0);
+          for (size_t k = 0; k < nodes.size(); ++k) {
+            const double r_c = clamp_radius(r_t[k], R_g, R_t);
+            const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
+            if (ray_intersects_ground(r_c, mu_s_t, R_g)) continue;
+            const Rgb t = base.extinction().transmittance(od.column_to_top(r_c, mu_s_t) + to_start[k]) * nodes[k].weight;
+            sr += t * dens[k][ComponentId::rayleigh];
+            sm += t * dens[k][ComponentId::mie];
+          }
+          if (p.rayleigh) single.rayleigh = sr * p.rayleigh->scattering;
+          if (p.mie) single.mie = sm * p.mie->scattering;
+        }
+        Rgb ms(0.0);
+        if (multiple.transfer) {
+          // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
+          for (size_t k = 0; k < nodes.size(); ++k) {
+            const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
+            ms += sigma_s[k] * multiple.transfer->lookup(r_t[k], mu_s_t) * t_start[k] * nodes[k].weight;
+          }
+        } else if (multiple.table && source_multiple >= 0) {
+          Rgb q[3];
+          multiple.table->lookup(row.r, row.mu, mu_s, nu, row.hits_ground, q);
+          ms = q[source_multiple];
+          
+        }
+        size_t k = 0;
+        auto put = [&](const Rgb& v) {
+          for (int c = 0; c < 3; ++c) out[k * 3 + c] = static_cast<float>(std::max(v[c] * row.scale, 0.0));
+          ++k;
+        };
+        if (p.rayleigh) put(single.rayleigh);
+        if (p.mie) put(single.mie);
+        if (with_multiple) put(ms);
+      }
+    }
+  });
+  return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
+}
+
+namespace {
+
+// Ground irradiance (per unit solar irradiance) from the sky of one order held by `radiance`.
+template <class Radiance>
+std::vector<Rgb> ground_irradiance(double bottom_radius, Radiance&& radiance) {
+  std::vector<Direction> dirs;
+  sphere_directions(bottom_radius, bottom_radius, 16, 16, true, dirs);
+  std::vector<Rgb> e(kGroundMuS);
+  for (int j = 0; j < kGroundMuS; ++j) {
+    const double mu_s = ground_mu_s(j);
+    e[j] = hemisphere_irradiance(mu_s, dirs, [&](double mu, double nu) { return radiance(mu, mu_s, nu); });
+  }
+  return e;
+}
+
+}  // namespace
+
+ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDomain& domain,
+                                        const ScatteringSizes& sizes, int orders, const BakeOptions& options,
+                                        int& orders_done, SunAngleTable* transfer, int transfer_mu_s,
+                                        int transfer_r) {
+  const AtmosphereParams& p = base.params();
+  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  const ScatteringLut single = bake_scattering(base, domain, sizes, {}, options, "orders of scattering: order 1");
+  const int max_order = orders > 0 ? orders : 16;
+  const size_t texel_count = size_t(sizes.nu) * sizes.mu_s * sizes.mu * sizes.r;
+  const int width = sizes.nu * sizes.mu_s;
+  std::vector<float> sum(texel_count * 3, 0.0f);
+  orders_done = 1;
+  if (max_order < 2) return single;
+
+  // E_0: direct sunlight on the ground (point sun); E_1: the single-scattered sky's.
+  std::vector<Rgb> e_prev2(kGroundMuS), e_prev1;
+  for (int j = 0; j < kGroundMuS; ++j)
+    e_prev2[j] = base.transmittance_to_point_sun(R_g, ground_mu_s(j)) * std::max(ground_mu_s(j), 0.0);
+  e_prev1 = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) {
+    return table_radiance(p, single, R_g, mu, mu_s, nu, false);
+  });
+
+  // Radiance of order 1 per texel, for the stopping rule.
+  Rgb total(0.0);
+  for (size_t y = 0; y < size_t(sizes.r) * sizes.mu; ++y) {
+    const TableRow row = table_row(domain, sizes, int(y));
+    for (int nu_i = 0; nu_i < sizes.nu; ++nu_i)
+      for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
+        const double mu_s = table_mu_s(domain, sizes, mu_s_i);
+        total += table_radiance(p, single, row.r, row.mu, mu_s, table_nu(sizes, row.mu, mu_s, nu_i), row.hits_ground) * row.scale;
+      }
+  }
+
+  ScatteringLut previous;  // L_{n-1} for n > 2
+  std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
+  for (int n = 2; n <= max_order; ++n) {
+    // Scattering density J_n: the light of order n - 1 arriving from every
+    // direction (and, from below, the ground's reflection of the irradiance of order n - 2),
+    // scattered once more towards the view.
+    // Over the same grid as L: a coarser mu axis for J (it is continuous across the horizon)
+    // lost 4 % of order 2 at sun zenith 80 degrees, where Mie scattering forwards the bright
+    // horizon band into near-horizontal views.
+    std::vector<float> density(texel_count * 3);
+    const std::string stage_j = "orders of scattering: density of order " + std::to_string(n);
+    parallel_for(sizes.r * sizes.mu_s, options, stage_j, [&](int job) {
+      const int r_i = job / sizes.mu_s, mu_s_i = job % sizes.mu_s;
+      const double r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+      const double mu_s = table_mu_s(domain, sizes, mu_s_i);
+      const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
+      std::vector<Direction> dirs;
+      sphere_directions(r, R_g, 8, 16, false, dirs);
+      std::vector<Rgb> incoming(dirs.size());
+      for (size_t k = 0; k < dirs.size(); ++k) {
+        const Direction& dir = dirs[k];
+        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+        Rgb l(0.0);
+        if (n == 2) {
+          l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
+        } else {
+          Rgb q[1];
+          previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
+          l = q[0];
+        }
+        if (dir.hits_ground) {
+          const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
+          const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
+          l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
+        }
+        incoming[k] = l;
+      }
+      const Columns dens = densities_at_altitude(p, r - R_g);
+      const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
+      const Rgb sigma_m = p.mie ? p.mie->scattering * dens[ComponentId::mie] : Rgb(0.0);
+      for (int mu_i = 0; mu_i < sizes.mu; ++mu_i) {
+        bool hits;
+        const double mu_v = scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits);
+        const double sin_v = std::sqrt(std::max(0.0, 1.0 - mu_v * mu_v));
+        for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
+          const double nu_v = table_nu(sizes, mu_v, mu_s, nu_i);
+          const double denom = sin_v * sin_s;
+          const double cos_phi_v = denom > 1e-12 ? std::clamp((nu_v - mu_v * mu_s) / denom, -1.0, 1.0) : 1.0;
+          const double sin_phi_v = std::sqrt(std::max(0.0, 1.0 - cos_phi_v * cos_phi_v));
+          Rgb sum_r(0.0), sum_m(0.0);
+          double norm_r = 0.0, norm_m = 0.0;
+          for (size_t k = 0; k < dirs.size(); ++k) {
+            const Direction& dir = dirs[k];
+            const double c = clamp_cosine(dir.mu * mu_v +
+                                          dir.sin_theta * sin_v * (dir.cos_phi * cos_phi_v + dir.sin_phi * sin_phi_v));
+            if (p.rayleigh) {
+              const double w = dir.weight * rayleigh_phase(c);
+              sum_r += incoming[k] * w;
+              norm_r += w;
+            }
+            if (p.mie) {
+              const double w = dir.weight * component_phase(*p.mie, c);
+              sum_m += incoming[k] * w;
+              norm_m += w;
+            }
+          }
+          // Each phase function's discrete integral is normalised to 1, so the Mie forward
+          // peak, which falls between the directions, neither gains nor loses energy.
+          Rgb j(0.0);
+          if (norm_r > 0.0) j += sigma_r * sum_r / norm_r;
+          if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
+          float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3];
+          for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0));
+        }
+      }
+    });
+    const ScatteringLut density_table(domain, sizes, {ScatteringQuantity::multiple}, std::move(density), false);
+    if (transfer) {
+      // The mean over the sphere of the light of order n - 1 (and the ground's reflection of
+      // order n - 2): J_n averaged over view directions is sigma_s times this.
+      parallel_for(transfer_r, options, stage_j, [&](int ri) {
+        std::vector<Direction> dirs;
+        for (int mi = 0; mi < transfer_mu_s; ++mi) {
+          double r, mu_s;
+          sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
+          sphere_directions(r, R_g, 8, 16, false, dirs);
+          Rgb mean(0.0);
+          for (const Direction& dir : dirs) {
+            const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+            Rgb l(0.0);
+            if (n == 2) {
+              l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
+            } else {
+              Rgb q[1];
+              previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
+              l = q[0];
+            }
+            if (dir.hits_ground) {
+              const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
+              const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
+              l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
+            }
+            mean += l * (dir.weight / (4.0 * kPi));
+          }
+          for (int c = 0; c < 3; ++c) psi[(size_t(ri) * transfer_mu_s + mi) * 3 + c] += static_cast<float>(mean[c]);
+        }
+      });
+    }
+
+    // L_n: the density integrated along every texel's ray.
+    std::vector<float> order(texel_count * 3);
+    const std::string stage_l = "orders of scattering: order " + std::to_string(n);
+    parallel_for(sizes.r * sizes.mu, options, stage_l, [&](int y) {
+      const TableRow row = table_row(domain, sizes, y);
+      std::vector<CachedNode> cached;
+      cache_ray_nodes(base, row.r, row.mu, row.d, row.hits_ground, cached);
+      for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
+        for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
+          const double mu_s = table_mu_s(domain, sizes, mu_s_i);
+          const double nu = table_nu(sizes, row.mu, mu_s, nu_i);
+          Rgb l(0.0);
+          for (const CachedNode& node : cached) {
+            const double mu_t = mu_at(row.r, row.mu, node.t, node.r_t);
+            const double mu_s_t = mu_s_at(row.r, mu_s, nu, node.t, node.r_t);
+            Rgb q[1];
+            density_table.lookup(node.r_t, mu_t, mu_s_t, nu, row.hits_ground, q);
+            l += q[0] * node.to_start * node.weight;
+          }
+          float* out = &order[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * 3];
+          for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(l[c] * row.scale, 0.0));
+        }
+      }
+    });
+    Rgb added(0.0);
+    for (size_t i = 0; i < texel_count; ++i)
+      for (int c = 0; c < 3; ++c) {
+        sum[i * 3 + c] += order[i * 3 + c];
+        added[c] += order[i * 3 + c];
+      }
+    total += added;
+    previous = ScatteringLut(domain, sizes, {ScatteringQuantity::multiple}, std::move(order));
+    orders_done = n;
+    bool small = true;
+    for (int c = 0; c < 3; ++c)
+      if (added[c] > 1e-3 * total[c]) small = false;
+    if (orders == 0 && small) break;
+    if (n == max_order) break;
+    // Ground irradiance of this order, for the reflection in order n + 2.
+    std::vector<Rgb> e_n = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) {
+      Rgb q[1];
+      previous.lookup(R_g, mu, mu_s, nu, false, q);
+      return q[0];
+    });
+    e_prev2 = std::move(e_prev1);
+    e_prev1 = std::move(e_n);
+  }
+
+  if (transfer)
+    *transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, transfer_mu_s, transfer_r, std::move(psi));
+  // The returned table: single scattering per component and the sum of orders >= 2.
+  const size_t nq_in = single.quantities().size();
+  std::vector<ScatteringQuantity> quantities = single.quantities();
+  quantities.push_back(ScatteringQuantity::multiple);
+  const size_t nq = quantities.size();
+  std::vector<float> texels(texel_count * nq * 3);
+  for (size_t i = 0; i < texel_count; ++i) {
+    for (size_t q = 0; q < nq_in; ++q)
+      for (int c = 0; c < 3; ++c) texels[(i * nq + q) * 3 + c] = single.texels()[(i * nq_in + q) * 3 + c];
+    for (int c = 0; c < 3; ++c) texels[(i * nq + nq_in) * 3 + c] = sum[i * 3 + c];
+  }
+  return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
+}
+
+SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
+                                  int r_texels, const BakeOptions& options) {
+  const AtmosphereParams& p = base.params();
+  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  std::vector<float> texels(size_t(mu_s_texels) * r_texels * 3);
+  parallel_for(r_texels, options, "sky irradiance", [&](int ri) {
+    std::vector<Direction> dirs;
+    for (int mi = 0; mi < mu_s_texels; ++mi) {
+      double r, mu_s;
+      sun_angle_r_mu_s_from_index(R_g, R_t, mu_s_min, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
+      // 16 Gauss-Legendre zenith nodes over the upper hemisphere (dense at the bright horizon),
+      // 16 azimuths.
+      sphere_directions(r, R_g, 16, 16, true, dirs);
+      const Rgb e = hemisphere_irradiance(mu_s, dirs, [&](double mu, double nu) { return radiance(r, mu, mu_s, nu); });
+      for (int c = 0; c < 3; ++c) texels[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(std::max(e[c], 0.0));
+    }
+  });
+  return SunAngleTable(SunAngleTableKind::sky_irradiance, R_g, R_t, mu_s_min, mu_s_texels, r_texels, std::move(texels));
+}
+
+SunAngleTable bake_sky_irradiance(const LutSet& base, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
+                                  int r_texels, const BakeOptions& options) {
+  const AtmosphereParams& p = base.params();
+  return bake_sky_irradiance(
+      base, [&](double r, double mu, double mu_s, double nu) { return table_radiance(p, table, r, mu, mu_s, nu, false); },
+      mu_s_min, mu_s_texels, r_texels, options);
+}
+
+}  // namespace atmolut::detail

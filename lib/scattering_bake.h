@@ -1,0 +1,67 @@
+#pragma once
+// The in-scatter bakers (internal header): single scattering into the 4D table, the fast mode's
+// transfer table, the orders of scattering of the exact mode, and the sky irradiance.
+#include <functional>
+#include <vector>
+
+#include "atmolut/lut_set.h"
+#include "atmolut/scattering_lut.h"
+
+namespace atmolut::detail {
+
+// Phase-free single scattering of the whole segment [0, d] of the ray (r, mu), sun at mu_s, nu:
+// beta_c * integral of rho_c T(camera, p) T(p, sun) over the lit part (point sun), unit solar
+// irradiance. Transmittances come from the optical-depth LUT of `base`.
+struct PhaseFreeSingle {
+  Rgb rayleigh{0.0}, mie{0.0};
+};
+PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
+                                             bool ray_hits_ground);
+
+// Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s) = L_2 / (1 - f_ms), with the ground's
+// first reflection in L_2, over the whole shell and every sun.
+SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options);
+
+// Multiple scattering over [0, d] of a ray from the transfer table: the integral of
+// T sigma_s Psi_ms(r_t, mu_s_t), unit solar irradiance.
+Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
+                                double nu, double d, bool ray_hits_ground);
+
+// Where the multiple-scattering quantity of a 4D bake comes from.
+struct MultipleSource {
+  const SunAngleTable* transfer = nullptr;  // fast: integrate sigma_s Psi_ms along the ray
+  const ScatteringLut* table = nullptr;     // exact: resample this table's `multiple`
+};
+
+// The 4D table over `domain` at `sizes`: rayleigh and mie where modelled, multiple where a source
+// is given.
+ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
+                              const MultipleSource& multiple, const BakeOptions& options, const char* stage);
+
+// Orders of scattering 2..: returns a table on `domain`/`sizes` holding rayleigh, mie and
+// multiple (the sum of orders >= 2). orders = 0: until an order adds < 0.1 % of the total
+// (at most 16). orders_done reports the highest order computed. transfer (if not null) receives
+// the direction-averaged source of orders >= 2 per unit scattering coefficient over (r, mu_s),
+// the exact counterpart of Hillaire's Psi_ms, on a table of transfer_mu_s x transfer_r texels.
+ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDomain& domain,
+                                        const ScatteringSizes& sizes, int orders, const BakeOptions& options,
+                                        int& orders_done, SunAngleTable* transfer = nullptr, int transfer_mu_s = 32,
+                                        int transfer_r = 32);
+
+// Sky irradiance on a horizontal surface over (r, mu_s) from the radiance of every upward
+// direction (unit solar irradiance), or from a 4D table covering the shell.
+using SkyRadiance = std::function<Rgb(double r, double mu, double mu_s, double nu)>;
+SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
+                                  int r_texels, const BakeOptions& options);
+SunAngleTable bake_sky_irradiance(const LutSet& base, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
+                                  int r_texels, const BakeOptions& options);
+
+// Whether the segment [0, d] of the ray passes within the twilight band of the planet's shadow:
+// through the cylinder of radius R_g + h_twilight around the sun axis, behind the terminator.
+bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d);
+
+// Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
+Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
+                   double nu, bool ray_hits_ground);
+
+}  // namespace atmolut::detail

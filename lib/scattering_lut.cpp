@@ -1,0 +1,155 @@
+#include "atmolut/scattering_lut.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/exponential.hpp>
+
+#include "atmolut/error.h"
+#include "atmolut/geometry.h"
+#include "atmolut/parametrization.h"
+
+namespace atmolut {
+
+namespace {
+// Log of every value, floored at 1e-12 of the maximum of its channel (values interleaved with
+// stride `channels`): a fully shadowed texel blends as "a trillion times darker", not as -inf.
+std::vector<float> floored_logs(const std::vector<float>& values, size_t channels) {
+  std::vector<float> floor(channels, 0.0f);
+  for (size_t i = 0; i < values.size(); ++i) floor[i % channels] = std::max(floor[i % channels], values[i]);
+  for (float& f : floor) f = std::max(f * 1e-12f, 1e-37f);
+  std::vector<float> logs(values.size());
+  for (size_t i = 0; i < values.size(); ++i) logs[i] = std::log(std::max(values[i], floor[i % channels]));
+  return logs;
+}
+}  // namespace
+
+const char* quantity_name(ScatteringQuantity q) {
+  switch (q) {
+    case ScatteringQuantity::rayleigh: return "rayleigh";
+    case ScatteringQuantity::mie: return "mie";
+    case ScatteringQuantity::multiple: return "multiple";
+  }
+  return "?";
+}
+
+const char* table_kind_name(SunAngleTableKind kind) {
+  return kind == SunAngleTableKind::sky_irradiance ? "irradiance" : "multiple_transfer";
+}
+
+ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std::vector<ScatteringQuantity> quantities,
+                             std::vector<float> texels, bool normalized)
+    : domain_(domain),
+      sizes_(sizes),
+      quantities_(std::move(quantities)),
+      texels_(std::move(texels)),
+      normalized_(normalized) {
+  if (sizes_.nu < 2 || sizes_.mu_s < 2 || sizes_.mu < 4 || sizes_.mu % 2 != 0 || sizes_.r < 1)
+    throw Error("scattering LUT: axes need nu >= 2, mu_s >= 2, an even mu >= 4 and r >= 1 texels");
+  if (!(domain_.r_min >= domain_.bottom_radius && domain_.r_max <= domain_.top_radius && domain_.r_min <= domain_.r_max))
+    throw Error("scattering LUT: radius range outside the shell");
+  if ((domain_.r_min == domain_.r_max) != (sizes_.r == 1))
+    throw Error("scattering LUT: one r texel exactly when the table covers one altitude");
+  const size_t expected = size_t(width()) * height() * quantities_.size() * 3;
+  if (texels_.size() != expected)
+    throw Error("scattering LUT: " + std::to_string(texels_.size()) + " values, expected " + std::to_string(expected));
+  log_texels_ = floored_logs(texels_, quantities_.size() * 3);
+}
+
+int ScatteringLut::quantity_index(ScatteringQuantity q) const {
+  for (size_t i = 0; i < quantities_.size(); ++i)
+    if (quantities_[i] == q) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+// Lower texel and weight of a texel-index position, clamped to [first, last].
+struct AxisWeight {
+  int i0, i1;
+  double w;  // weight of i1
+};
+AxisWeight axis_weight(double index, int first, int last) {
+  index = std::clamp(index, double(first), double(last));
+  const int i0 = std::min(static_cast<int>(std::floor(index)), last);
+  const int i1 = std::min(i0 + 1, last);
+  return {i0, i1, index - i0};
+}
+}  // namespace
+
+void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const {
+  const size_t nq = quantities_.size();
+  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(0.0);
+  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
+  // A camera outside the covered radii is looked up at the nearest covered one (the query says
+  // how many rows were clamped); the geometry of mu is taken at that radius too, so a ray never
+  // changes halves.
+  r = clamp_radius(r, domain_.r_min, domain_.r_max);
+  const AxisWeight wr = axis_weight(scattering_x_r(domain_, r) * (sizes_.r - 1), 0, sizes_.r - 1);
+  const int half = sizes_.mu / 2;
+  const double mu_index = scattering_mu_index(R_g, R_t, r, mu, ray_hits_ground, sizes_.mu);
+  const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
+  const AxisWeight ws =
+      axis_weight(scattering_x_mu_s(R_g, R_t, domain_.mu_s_min, mu_s) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
+  const AxisWeight wn = axis_weight(scattering_x_nu(mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
+  const int w = width();
+  for (int a = 0; a < 2; ++a) {
+    const double fa = a ? wr.w : 1.0 - wr.w;
+    if (fa == 0.0) continue;
+    const int ri = a ? wr.i1 : wr.i0;
+    for (int b = 0; b < 2; ++b) {
+      const double fb = fa * (b ? wm.w : 1.0 - wm.w);
+      if (fb == 0.0) continue;
+      const size_t row = size_t(ri * sizes_.mu + (b ? wm.i1 : wm.i0)) * w;
+      for (int c = 0; c < 2; ++c) {
+        const double fc = fb * (c ? wn.w : 1.0 - wn.w);
+        if (fc == 0.0) continue;
+        const int col0 = (c ? wn.i1 : wn.i0) * sizes_.mu_s;
+        for (int e = 0; e < 2; ++e) {
+          const double f = fc * (e ? ws.w : 1.0 - ws.w);
+          if (f == 0.0) continue;
+          const float* t = &log_texels_[(row + col0 + (e ? ws.i1 : ws.i0)) * nq * 3];
+          for (size_t q = 0; q < nq; ++q) out[q] += f * Rgb(t[3 * q], t[3 * q + 1], t[3 * q + 2]);
+        }
+      }
+    }
+  }
+  for (size_t q = 0; q < nq; ++q) out[q] = glm::exp(out[q]);
+  if (normalized_) {
+    const double mu_h = horizon_mu(r, R_g);
+    const double d = ray_hits_ground ? distance_to_bottom_boundary(r, std::min(clamp_cosine(mu), mu_h), R_g)
+                                     : distance_to_top_boundary(r, std::max(clamp_cosine(mu), mu_h), R_t);
+    const double factor = ray_length_factor(R_g, R_t, d);
+    for (size_t q = 0; q < nq; ++q) out[q] *= factor;
+  }
+}
+
+Rgb SunAngleTable::lookup(double r, double mu_s) const {
+  const glm::dvec2 idx = sun_angle_index(bottom_radius_, top_radius_, mu_s_min_, r, mu_s, mu_s_texels_, r_texels_);
+  const AxisWeight wx = axis_weight(idx.x, 0, mu_s_texels_ - 1), wy = axis_weight(idx.y, 0, r_texels_ - 1);
+  auto at = [&](int x, int y) {
+    const float* t = &log_texels_[(size_t(y) * mu_s_texels_ + x) * 3];
+    return Rgb(t[0], t[1], t[2]);
+  };
+  const Rgb row0 = at(wx.i0, wy.i0) * (1.0 - wx.w) + at(wx.i1, wy.i0) * wx.w;
+  const Rgb row1 = at(wx.i0, wy.i1) * (1.0 - wx.w) + at(wx.i1, wy.i1) * wx.w;
+  return glm::exp(row0 * (1.0 - wy.w) + row1 * wy.w);
+}
+
+SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min,
+                             int mu_s_texels, int r_texels, std::vector<float> texels)
+    : kind_(kind),
+      bottom_radius_(bottom_radius),
+      top_radius_(top_radius),
+      mu_s_min_(mu_s_min),
+      mu_s_texels_(mu_s_texels),
+      r_texels_(r_texels),
+      texels_(std::move(texels)) {
+  if (mu_s_texels_ < 2 || r_texels_ < 2) throw Error(std::string(table_kind_name(kind)) + " LUT: each axis needs at least 2 texels");
+  if (!(mu_s_min_ >= -1.0 && mu_s_min_ < 1.0)) throw Error(std::string(table_kind_name(kind)) + " LUT: mu_s_min outside [-1, 1)");
+  if (texels_.size() != size_t(mu_s_texels_) * r_texels_ * 3)
+    throw Error(std::string(table_kind_name(kind)) + " LUT: " + std::to_string(texels_.size()) + " values for " +
+                std::to_string(mu_s_texels_) + " x " + std::to_string(r_texels_) + " RGB texels");
+  log_texels_ = floored_logs(texels_, 3);
+}
+
+}  // namespace atmolut
