@@ -2,6 +2,8 @@
 // report is `atmolut bench`, which also measures the error of each configuration.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include <atmolut/atmolut.h>
 
 using namespace atmolut;
@@ -16,7 +18,8 @@ BENCHMARK(BM_BakeOpticalDepth)->Args({256, 64, 1})->Args({256, 64, 2})->Args({38
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 static void BM_TransmittanceAlong(benchmark::State& state) {
-  const LutSet luts = bake(preset("earth"));
+  const AtmosphereParams p = preset("earth");
+  const LutSet luts(p, bake_optical_depth_lut(p));
   double mu = -0.05;
   for (auto _ : state) {
     mu = mu > 0.9 ? -0.05 : mu + 1e-4;
@@ -34,10 +37,33 @@ static void BM_Method(benchmark::State& state) {
     switch (state.range(0)) {
       case 0: benchmark::DoNotOptimize(seed_single_scattering(p, seg)); break;
       case 1: benchmark::DoNotOptimize(raymarch_single_scattering(luts, seg, 30)); break;
+      case 2: benchmark::DoNotOptimize(luts.radiance_along(seg)); break;
       default: benchmark::DoNotOptimize(reference_single_scattering(p, seg)); break;
     }
   }
 }
-BENCHMARK(BM_Method)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Method)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+// The 4D table's evaluation along whole view rays in daylight (the table path), one thread:
+// 64 views spread over the sky, cycled.
+static void BM_LutSky(benchmark::State& state) {
+  const AtmosphereParams p = preset("earth");
+  const LutSet luts = bake(p);
+  std::vector<AirSegment> segs;
+  for (int i = 0; i < 64; ++i)
+    segs.push_back(clip_to_atmosphere(view_ray_from_angles(p.bottom_radius, 10.0 * i, 0.02 * i + 0.1, 0.7, 0.05 * i, -1.0),
+                                      glm::dvec3(0.0), p.bottom_radius, p.top_radius));
+  size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(luts.radiance_along(segs[k++ % segs.size()]));
+}
+BENCHMARK(BM_LutSky)->Unit(benchmark::kNanosecond);
+
+static void BM_BakeInScatter(benchmark::State& state) {
+  AtmosphereParams p = preset("earth");
+  p.scene.multiple_scattering = static_cast<MultipleScattering>(state.range(0));
+  p.scene.orders = 4;
+  for (auto _ : state) benchmark::DoNotOptimize(bake(p, BakeOptions{2, {}}));
+}
+BENCHMARK(BM_BakeInScatter)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK_MAIN();

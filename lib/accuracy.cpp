@@ -145,9 +145,18 @@ std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& p
   const double suns[] = {30.0, 80.0, std::min(96.0, params.scene.max_sun_zenith_deg)};
   for (double alt : altitudes) {
     const double r = params.bottom_radius + alt;
-    const double horizon = std::acos(horizon_mu(std::min(r, params.top_radius), params.bottom_radius)) / deg;
-    // Up, high, near the horizon (above and below), down; from space towards the limb and the disk.
-    const double zeniths[] = {5.0, 45.0, horizon - 3.0, horizon + 2.0, 150.0, 178.0};
+    std::vector<double> zeniths;
+    if (alt == 0.0) {
+      zeniths = {5.0, 45.0, 75.0, 87.0, 89.5, 89.9};  // below the horizon a ground camera sees no air
+    } else if (alt < t) {
+      const double horizon = std::acos(horizon_mu(r, params.bottom_radius)) / deg;
+      zeniths = {5.0, 45.0, horizon - 3.0, horizon + 2.0, 150.0, 178.0};
+    } else {
+      // From space: across the disk, and through the limb (angles from the nadir).
+      const double ground = std::asin(params.bottom_radius / r) / deg, top = std::asin(params.top_radius / r) / deg;
+      zeniths = {180.0, 180.0 - 0.5 * ground, 180.0 - 0.95 * ground, 180.0 - (ground + 0.3 * (top - ground)),
+                 180.0 - (ground + 0.7 * (top - ground)), 180.0 - 0.2 * ground};
+    }
     int k = 0;
     for (double sun : suns)
       for (double vz : zeniths) {
@@ -158,7 +167,6 @@ std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& p
         v.azimuth = (k++ % 3) * 90.0 * deg;
         views.push_back(v);
       }
-    (void)r;
   }
   return views;
 }

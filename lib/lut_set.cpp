@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/common.hpp>
+
 #include "atmolut/geometry.h"
 #include "half_float.h"
 #include "scattering_bake.h"
@@ -56,9 +58,11 @@ Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray
   return q[i];
 }
 
-Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
+Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple) const {
   if (!tables_.scattering) return Rgb(0.0);
-  return detail::table_radiance(params_, *tables_.scattering, r, mu, mu_s, nu, ray_hits_ground);
+  Rgb out = detail::table_radiance(params_, *tables_.scattering, r, mu, mu_s, nu, ray_hits_ground);
+  if (!include_multiple) out = glm::max(out - table_multiple(r, mu, mu_s, nu, ray_hits_ground), Rgb(0.0));
+  return out;
 }
 
 namespace {
@@ -91,35 +95,42 @@ bool LutSet::uses_direct_single(const AirSegment& seg) const {
   return detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, full);
 }
 
-RadianceTransmittance LutSet::radiance_along(const AirSegment& seg) const {
+RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include_multiple) const {
   RadianceTransmittance out;
   if (!seg.in_air || !(seg.length > 0.0)) return out;
   const double R_g = params_.bottom_radius, R_t = params_.top_radius;
   const double r = clamp_radius(seg.r, R_g, R_t);
   const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
   const double d = std::min(seg.length, full);
-  out.transmittance = transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
+  // A whole ray to the top is one lookup; any other segment is the difference of two.
+  out.transmittance = d >= full && !seg.ray_hits_ground ? transmittance_to_top(r, seg.mu)
+                                                         : transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
   if (!tables_.scattering) return out;
   if (d >= full * (1.0 - 1e-9)) {
     if (detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, d)) {
       // Twilight: the table's single scattering is replaced by a direct integration.
-      out.radiance = (integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground) +
-                      table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground)) * params_.solar_irradiance;
+      Rgb l = integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
+      if (include_multiple) l += table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground);
+      out.radiance = l * params_.solar_irradiance;
       return out;
     }
-    out.radiance = table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground) * params_.solar_irradiance;
+    out.radiance =
+        table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, include_multiple) * params_.solar_irradiance;
     return out;
   }
   // Aerial perspective: the sources integrated along the segment. The difference of two table
   // lookups, S(x) - T(x, x0) S(x0), cancels near the horizon and on short segments (a white
   // stripe, negative light: Bruneton issue #26); the integration costs ~20 transmittance
   // lookups but is never negative and continuous across the horizon.
-  out.radiance = integrate_sources(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground) * params_.solar_irradiance;
+  out.radiance = (include_multiple ? integrate_sources(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground)
+                                   : integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground)) *
+                 params_.solar_irradiance;
   return out;
 }
 
-RadianceTransmittance LutSet::sky(const ViewRay& ray, const glm::dvec3& planet_center) const {
-  return radiance_along(clip_to_atmosphere(ray, planet_center, params_.bottom_radius, params_.top_radius));
+RadianceTransmittance LutSet::sky(const ViewRay& ray, const glm::dvec3& planet_center, bool include_multiple) const {
+  return radiance_along(clip_to_atmosphere(ray, planet_center, params_.bottom_radius, params_.top_radius),
+                        include_multiple);
 }
 
 Rgb LutSet::sun_irradiance(double r, double mu_s) const {

@@ -20,8 +20,8 @@ namespace atmolut {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// Relative tolerance of every deterministic column integral a path uses (transmittance to the
-// camera, to the sun): its bias on a transmittance is about tau * 1e-9.
+// Tolerance, in optical depth (absolute, and relative to the integral), of the deterministic
+// column integrals towards the sun: a relative bias of at most ~1e-9 (1 + tau) on a transmittance.
 constexpr double kColumnTolerance = 1e-9;
 // Optical depth beyond which the transmittance to the sun is taken as 0 (exp(-100) ~ 4e-44).
 constexpr double kOpaque = 100.0;
@@ -424,8 +424,11 @@ struct FlightResult {
 // probabilities from the throughput-weighted coefficients of all three channels, absorption is
 // a weight). On a scattering event `w` becomes the throughput before the scattering coefficient
 // (w / (majorant * P_scatter)); the vertex then applies the coefficients.
+// With force_collision the first tentative collision is drawn within the flight (from the
+// majorant's exponential truncated to the flight, weight 1 - exp(-majorant optical depth)), so
+// a flight through thin air still yields an event: the first vertex of an irradiance path.
 FlightResult fly(const Medium& m, const glm::dvec3& origin, const glm::dvec3& dir, Rgb& w, Rng& rng,
-                 bool start_on_ground = false) {
+                 bool start_on_ground = false, bool force_collision = false) {
   const double Rg = m.bottom_radius(), Rt = m.top_radius();
   const double len = glm::length(origin);
   const double r0 = start_on_ground ? Rg : clamp_radius(len, Rg, Rt);
@@ -436,37 +439,82 @@ FlightResult fly(const Medium& m, const glm::dvec3& origin, const glm::dvec3& di
   LayerWalker walker(m, r0, mu0, d);
   const double t_turn = walker.turning_distance();
   const double r_turn = r0 * safe_sqrt((1.0 - mu0) * (1.0 + mu0));
-  double a = 0.0;
-  while (a < d) {
-    const double b = walker.next(a);
-    if (b > a) {
-      const double ra = radius_at(r0, mu0, a), rb = radius_at(r0, mu0, b);
-      double lo = std::min(ra, rb);
-      const double hi = std::max(ra, rb);
-      if (t_turn > a && t_turn < b) lo = std::min(lo, r_turn);
-      const double majorant = m.majorant(lo, hi);
-      if (majorant > 0.0) {
-        for (double t = a + rng.exponential() / majorant; t < b; t += rng.exponential() / majorant) {
-          const PointCoefficients pc = m.at_radius(radius_at(r0, mu0, t));
-          Rgb sigma_n;
-          for (int c = 0; c < 3; ++c) sigma_n[c] = std::max(majorant - pc.sigma_t[c], 0.0);
-          const double scatter = sum3(w * pc.sigma_s), null = sum3(w * sigma_n);
-          if (!(scatter + null > 0.0)) {
-            result.end = FlightEnd::absorbed;
-            return result;
-          }
-          if (rng.uniform() * (scatter + null) < scatter) {
-            w = w / (majorant * (scatter / (scatter + null)));
-            result.end = FlightEnd::scattered;
-            result.distance = t;
-            result.coefficients = pc;
-            return result;
-          }
-          w = w * sigma_n / (majorant * (null / (scatter + null)));
-        }
-      }
+
+  // Pieces of the flight between layer crossings, each with its majorant, made as needed.
+  struct Piece {
+    double a, b, majorant;
+  };
+  thread_local std::vector<Piece> pieces;
+  pieces.clear();
+  double made_to = 0.0;
+  auto make_piece = [&]() {
+    if (!(made_to < d)) return false;
+    const double a = made_to, b = walker.next(a);
+    const double ra = radius_at(r0, mu0, a), rb = radius_at(r0, mu0, b);
+    double lo = std::min(ra, rb);
+    const double hi = std::max(ra, rb);
+    if (t_turn > a && t_turn < b) lo = std::min(lo, r_turn);
+    pieces.push_back({a, b, b > a ? m.majorant(lo, hi) : 0.0});
+    made_to = b;
+    return true;
+  };
+  // A tentative collision at t: true when the flight ends there (scattered or absorbed).
+  auto collide = [&](double t, double majorant) {
+    const PointCoefficients pc = m.at_radius(radius_at(r0, mu0, t));
+    Rgb sigma_n;
+    for (int c = 0; c < 3; ++c) sigma_n[c] = std::max(majorant - pc.sigma_t[c], 0.0);
+    const double scatter = sum3(w * pc.sigma_s), null = sum3(w * sigma_n);
+    if (!(scatter + null > 0.0)) {
+      result.end = FlightEnd::absorbed;
+      return true;
     }
-    a = b;
+    if (rng.uniform() * (scatter + null) < scatter) {
+      w = w / (majorant * (scatter / (scatter + null)));
+      result.end = FlightEnd::scattered;
+      result.distance = t;
+      result.coefficients = pc;
+      return true;
+    }
+    w = w * sigma_n / (majorant * (null / (scatter + null)));
+    return false;
+  };
+
+  size_t k = 0;     // current piece
+  double t = 0.0;   // current distance
+  if (force_collision) {
+    while (make_piece()) {
+    }
+    double tau = 0.0;
+    for (const Piece& p : pieces) tau += p.majorant * (p.b - p.a);
+    if (tau > 0.0) {
+      const double hit_probability = -std::expm1(-tau);
+      w = w * hit_probability;
+      double rest = -std::log1p(-rng.uniform() * hit_probability);  // in [0, tau)
+      size_t last = 0;
+      for (k = 0; k < pieces.size(); ++k) {
+        const double piece_tau = pieces[k].majorant * (pieces[k].b - pieces[k].a);
+        if (piece_tau > 0.0) last = k;
+        if (piece_tau > rest) break;
+        rest -= piece_tau;
+      }
+      if (k == pieces.size()) {  // rounding: the end of the last piece with any majorant
+        k = last;
+        rest = pieces[k].majorant * (pieces[k].b - pieces[k].a);
+      }
+      t = std::min(pieces[k].a + rest / pieces[k].majorant, pieces[k].b);
+      if (collide(t, pieces[k].majorant)) return result;
+    } else {
+      k = pieces.size();
+    }
+  }
+  for (bool resume = force_collision; ; resume = false) {
+    if (k >= pieces.size() && !make_piece()) break;
+    const Piece p = pieces[k];
+    if (!resume) t = p.a;  // exponential steps are memoryless: each piece starts afresh
+    if (p.majorant > 0.0)
+      for (t += rng.exponential() / p.majorant; t < p.b; t += rng.exponential() / p.majorant)
+        if (collide(t, p.majorant)) return result;
+    ++k;
   }
   result.end = hits_ground ? FlightEnd::ground : FlightEnd::escaped;
   result.distance = d;
@@ -740,8 +788,9 @@ void check_options(const MonteCarloOptions& o) {
 }
 
 // Runs path(rng) for every path index in fixed blocks and merges the blocks in order. With a
-// target relative error, paths run in rounds (1024, then doubling the total) until every channel
-// meets it or `paths` is reached; the rounds are fixed, so the result is thread-independent too.
+// target relative error, paths run in rounds (1024 first, then as many as the standard errors so
+// far predict, at most doubling the total) until every channel meets it or `paths` is reached;
+// the rounds depend only on the merged results, so the result is thread-independent too.
 template <class Path>
 void estimate(const MonteCarloOptions& o, MonteCarloEstimate& out, Path&& path) {
   Accumulator total;
@@ -768,10 +817,17 @@ void estimate(const MonteCarloOptions& o, MonteCarloEstimate& out, Path&& path) 
     for (const Accumulator& a : partial) total.merge(a);
     done += count;
     if (o.target_relative_error > 0.0) {
-      bool met = true;
-      for (int c = 0; c < 3; ++c) met = met && standard_error(c) <= o.target_relative_error * total.mean[c];
-      if (met) break;
-      round = done;
+      // Paths the worst channel needs if its per-path spread holds (1/sqrt(n) law), 5 % more;
+      // the next round adds between a quarter of and as many paths as are done.
+      double ratio = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double se = standard_error(c), goal = o.target_relative_error * total.mean[c];
+        if (se > goal) ratio = std::max(ratio, goal > 0.0 ? (se / goal) * (se / goal) : 4.0);
+      }
+      if (ratio == 0.0) break;
+      const double wanted = std::clamp((1.05 * ratio - 1.0) * static_cast<double>(done), 0.25 * static_cast<double>(done),
+                                       static_cast<double>(done));
+      round = (static_cast<std::uint64_t>(wanted) + kBlockPaths - 1) / kBlockPaths * kBlockPaths;
     }
   }
   out.paths = done;
@@ -831,12 +887,12 @@ MonteCarloEstimate monte_carlo_sky_irradiance(const AtmosphereParams& params, do
   const int max_events = options.max_scattering_events;
   estimate(options, out, [&](Rng& rng) {
     // A cosine-weighted view direction (pdf cos / pi), then the radiance along it by a path whose
-    // first event is drawn by free flight: irradiance = pi * radiance.
+    // first event is drawn by a forced free flight: irradiance = pi * radiance.
     const double u = rng.uniform();
     const glm::dvec3 dir = around(up, std::sqrt(u), 2.0 * kPi * rng.uniform());
     Vertex first;
     first.w = Rgb(1.0);
-    const FlightResult f = fly(medium, p0, dir, first.w, rng, r == params.bottom_radius);
+    const FlightResult f = fly(medium, p0, dir, first.w, rng, r == params.bottom_radius, true);
     if (f.end != FlightEnd::scattered) return Rgb(0.0);
     first.x = p0 + dir * f.distance;
     first.d_in = dir;

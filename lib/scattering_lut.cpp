@@ -78,7 +78,9 @@ AxisWeight axis_weight(double index, int first, int last) {
 
 void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const {
   const size_t nq = quantities_.size();
-  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(0.0);
+  // Accumulated in float (the texels are float): 9 values, a single-precision exp each.
+  float acc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const size_t nv = std::min<size_t>(nq * 3, 9);
   const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   // A camera outside the covered radii is looked up at the nearest covered one (the query says
   // how many rows were clamped); the geometry of mu is taken at that radius too, so a ray never
@@ -108,12 +110,13 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
           const double f = fc * (e ? ws.w : 1.0 - ws.w);
           if (f == 0.0) continue;
           const float* t = &log_texels_[(row + col0 + (e ? ws.i1 : ws.i0)) * nq * 3];
-          for (size_t q = 0; q < nq; ++q) out[q] += f * Rgb(t[3 * q], t[3 * q + 1], t[3 * q + 2]);
+          const float ff = static_cast<float>(f);
+          for (size_t k = 0; k < nv; ++k) acc[k] += ff * t[k];
         }
       }
     }
   }
-  for (size_t q = 0; q < nq; ++q) out[q] = glm::exp(out[q]);
+  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(std::exp(acc[3 * q]), std::exp(acc[3 * q + 1]), std::exp(acc[3 * q + 2]));
   if (normalized_) {
     const double mu_h = horizon_mu(r, R_g);
     const double d = ray_hits_ground ? distance_to_bottom_boundary(r, std::min(clamp_cosine(mu), mu_h), R_g)

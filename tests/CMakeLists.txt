@@ -8,11 +8,17 @@ add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_referen
 target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp)
+add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp test_monte_carlo.cpp test_multiple.cpp)
 target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
 # Some accuracy tests check internal quadratures on synthetic tables.
 target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
+
+# Tight Monte Carlo runs (minutes): ctest --preset long.
+add_executable(atmolut_long_tests test_monte_carlo.cpp test_multiple.cpp)
+target_compile_definitions(atmolut_long_tests PRIVATE ATMOLUT_LONG_TESTS)
+target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
+gtest_discover_tests(atmolut_long_tests PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 
 # The installed package works from a separate project: install to a scratch prefix, then
 # configure, build and run tests/package against it.

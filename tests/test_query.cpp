@@ -97,7 +97,52 @@ TEST(Query, OptionErrors) {
   EXPECT_EQ(o.in_scatter_samples, 64);
   EXPECT_EQ(o.optical_depth_samples, 40);
   EXPECT_THROW(cli::parse_method("magic"), Error);
-  expect_error("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n", {"--method lut"}, options(cli::Method::lut));
+  cli::QueryOptions seed_multiple = options(cli::Method::seed);
+  seed_multiple.multiple_scattering = true;
+  expect_error("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n", {"--scattering multiple", "single scattering only"},
+               seed_multiple);
+}
+
+namespace {
+cli::QueryOptions small_lut_options(bool multiple) {
+  cli::QueryOptions o = options(cli::Method::lut);
+  o.params.luts.scattering_nu = 2;
+  o.params.luts.scattering_mu_s = 8;
+  o.params.luts.scattering_mu = 64;
+  o.params.luts.scattering_r = 16;
+  o.multiple_scattering = multiple;
+  return o;
+}
+}  // namespace
+
+// --method lut bakes in memory when no folder is given; multiple scattering adds light; a row
+// below the scene's lowest sun is clamped and counted on stderr.
+TEST(Query, LutMethodSingleAndMultiple) {
+  const std::string csv = "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,60,30,90\n0,180,30,0\n";
+  auto field = [](const std::string& out, int row, int index) {
+    std::istringstream lines(out);
+    std::string line;
+    for (int i = 0; i <= row; ++i) std::getline(lines, line);
+    std::istringstream ss(line);
+    std::string f;
+    for (int i = 0; i <= index; ++i) std::getline(ss, f, ',');
+    return std::stod(f);
+  };
+  const std::string ref = run(csv, options(cli::Method::reference));
+  const std::string single = run(csv, small_lut_options(false));
+  const std::string multiple = run(csv, small_lut_options(true));
+  for (int c = 4; c < 7; ++c) {
+    EXPECT_NEAR(field(single, 1, c), field(ref, 1, c), 0.03 * field(ref, 1, c));
+    EXPECT_GT(field(multiple, 1, c), 1.1 * field(single, 1, c));  // multiple scattering adds > 10 % here
+    EXPECT_EQ(field(single, 2, c), 0.0);                         // from the ground, looking down: no air
+    EXPECT_EQ(field(single, 2, c + 3), 1.0);
+  }
+  cli::QueryOptions low_sun = small_lut_options(false);
+  low_sun.params.scene.max_sun_zenith_deg = 90.0;
+  std::istringstream in("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,60,95,0\n0,60,30,0\n");
+  std::ostringstream out, err;
+  cli::run_query(in, out, err, low_sun);
+  EXPECT_NE(err.str().find("1 of 2 rows"), std::string::npos) << err.str();
 }
 
 TEST(Query, MethodsAgreeOnAnEasyRay) {

@@ -314,3 +314,25 @@ TEST(InScatter, SceneBakesOnlyWhatItDeclares) {
   p.rayleigh.reset();
   EXPECT_FALSE(bake(p).scattering());  // a vacuum scatters nothing
 }
+
+// float16 storage: the scale per quantity keeps every value, the dim twilight sky included,
+// within half precision's rounding of the float32 table's.
+TEST(InScatter, Float16StorageMatchesFloat32) {
+  AtmosphereParams p = preset("earth");
+  p.luts.scattering_mu = 128;
+  p.luts.scattering_r = 32;
+  const LutSet f32 = bake(p);
+  p.luts.format = StorageFormat::float16;
+  const LutSet f16 = bake(p);
+  double worst = 0.0;
+  for (const ViewAngles& v : scattering_test_views(p, 600, 99, p.scene.max_sun_zenith_deg)) {
+    const Rgb a = f32.sky(v.ray(p)).radiance, b = f16.sky(v.ray(p)).radiance;
+    for (int c = 0; c < 3; ++c)
+      if (a[c] > 0.0) worst = std::max(worst, std::abs(b[c] - a[c]) / a[c]);
+  }
+  std::printf("float16 against float32: worst relative difference %.3e\n", worst);
+  // Measured 3.4e-3: half's relative rounding is 4.9e-4 down to 2e-9 of a quantity's maximum,
+  // and coarser below (subnormals), where the deepest twilight texels of the table sit.
+  EXPECT_LE(worst, 5e-3);
+  EXPECT_NE(f16.scattering()->texels(), f32.scattering()->texels());  // it really was rounded
+}

@@ -1,6 +1,7 @@
 // atmolut: bake, query, render, bench and inspect atmosphere LUTs from the command line.
 // A thin layer over the library: every number comes from atmolut's public API.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -64,12 +65,16 @@ int main(int argc, char** argv) {
 
   std::string method = "reference", scattering = "single", samples, query_luts;
   int query_threads = 0;
+  std::uint64_t query_seed = 1;
   auto* query_cmd = app.add_subcommand("query", "rays in (CSV on stdin), radiance and transmittance out");
   query_src.add_to(query_cmd);
   query_cmd->add_option("--luts", query_luts, "baked folder (else baked in memory)");
   query_cmd->add_option("--method", method, "lut | raymarch | seed | reference")->required();
   query_cmd->add_option("--scattering", scattering, "single (default) | multiple");
-  query_cmd->add_option("--samples", samples, "N_in[,N_od] for raymarch and seed (default 30,20)");
+  query_cmd->add_option("--samples", samples,
+                        "N_in[,N_od] for raymarch and seed (default 30,20); for reference with --scattering "
+                        "multiple, Monte Carlo paths per row (default 16384)");
+  query_cmd->add_option("--seed", query_seed, "seed of the Monte Carlo paths (reference, multiple; default 1)");
   query_cmd->add_option("--threads", query_threads, "worker threads (0 = all cores)");
 
   std::string info_path;
@@ -121,9 +126,17 @@ int main(int argc, char** argv) {
         report.error_rays = static_cast<int>(e.count);
       }
       write_lut_set(luts, bake_out, report);
-      std::printf("baked %s: optical depth %d x %d (%zu channels) in %.1f ms", bake_out.c_str(),
-                  params.luts.transmittance_mu, params.luts.transmittance_r, luts.optical_depth().channels().size(),
-                  report.optical_depth_bake_seconds * 1e3);
+      const BakeRecord& rec = luts.record();
+      std::printf("baked %s in %.2f s: optical depth %d x %d (%zu channels) %.2f s", bake_out.c_str(),
+                  report.optical_depth_bake_seconds, params.luts.transmittance_mu, params.luts.transmittance_r,
+                  luts.optical_depth().channels().size(), rec.optical_depth_seconds);
+      if (luts.scattering()) {
+        const ScatteringSizes& z = luts.scattering()->sizes();
+        std::printf("; scattering %dx%dx%dx%d (nu, mu_s, mu, r) %.2f s; multiple scattering %s", z.nu, z.mu_s, z.mu, z.r,
+                    rec.single_seconds, rec.multiple_scattering.c_str());
+        if (rec.multiple_scattering == "exact") std::printf(" (%d orders)", rec.orders);
+        std::printf(" %.2f s; irradiance %.2f s", rec.multiple_seconds, rec.irradiance_seconds);
+      }
       if (report.error_rays > 0)
         std::printf("; transmittance error on %d rays: p50 %.2e p99 %.2e max %.2e", report.error_rays,
                     report.transmittance_error_p50, report.transmittance_error_p99, report.transmittance_error_max);
@@ -137,7 +150,22 @@ int main(int argc, char** argv) {
       if (scattering != "single" && scattering != "multiple")
         throw Error("--scattering: expected single or multiple, got \"" + scattering + "\"");
       q.multiple_scattering = scattering == "multiple";
-      if (!samples.empty()) cli::parse_samples(samples, q);
+      if (!samples.empty() && q.method == cli::Method::reference && q.multiple_scattering) {
+        size_t used = 0;
+        unsigned long long n = 0;
+        try {
+          n = std::stoull(samples, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != samples.size() || samples[0] == '-' || n < 1 || n > 1000000000ull)
+          throw Error("--samples: expected a path count from 1 to 1000000000 for --method reference --scattering "
+                      "multiple, got \"" + samples + "\"");
+        q.monte_carlo_paths = n;
+      } else if (!samples.empty()) {
+        cli::parse_samples(samples, q);
+      }
+      q.seed = query_seed;
       q.threads = query_threads;
       cli::run_query(std::cin, std::cout, std::cerr, q);
     } else if (*info_cmd) {

@@ -1,5 +1,6 @@
 #include "query.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <istream>
@@ -13,6 +14,7 @@
 #include <atmolut/error.h>
 #include <atmolut/exr.h>
 #include <atmolut/methods.h>
+#include <atmolut/monte_carlo.h>
 
 namespace atmolut::cli {
 
@@ -85,10 +87,8 @@ double parse_number(const std::string& text, const std::string& column, size_t l
 }  // namespace
 
 void run_query(std::istream& in, std::ostream& out, std::ostream& err, const QueryOptions& options) {
-  if (options.multiple_scattering)
-    throw Error("--scattering multiple: not available yet (it arrives with the in-scatter LUTs); use single");
-  if (options.method == Method::lut)
-    throw Error("--method lut: not available yet (it arrives with the in-scatter LUTs); use raymarch, seed or reference");
+  if (options.multiple_scattering && (options.method == Method::seed || options.method == Method::raymarch))
+    throw Error("--scattering multiple: seed and raymarch are single scattering only; use lut or reference");
 
   // ---- parse everything first: a malformed row must leave stdout empty
   std::string header_line;
@@ -132,17 +132,32 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
 
   // ---- what the method needs
   std::unique_ptr<LutSet> luts;
-  if (options.method == Method::raymarch) {
-    if (options.luts_dir)
+  if (options.method == Method::raymarch || options.method == Method::lut) {
+    if (options.luts_dir) {
       luts = std::make_unique<LutSet>(options.params_given ? load_lut_set(*options.luts_dir, options.params)
                                                            : load_lut_set(*options.luts_dir));
-    else
-      luts = std::make_unique<LutSet>(bake(options.params, BakeOptions{options.threads, {}}));
+    } else if (options.method == Method::raymarch) {
+      luts = std::make_unique<LutSet>(LutSet(options.params, bake_optical_depth_lut(options.params, {options.threads, {}})));
+    } else {
+      // Baked in memory for the configuration's scene; single scattering needs no multiple.
+      AtmosphereParams p = options.params;
+      if (!options.multiple_scattering) p.scene.multiple_scattering = MultipleScattering::none;
+      luts = std::make_unique<LutSet>(bake(p, BakeOptions{options.threads, {}}));
+    }
+    if (options.method == Method::lut && options.multiple_scattering &&
+        luts->record().multiple_scattering == "none")
+      throw Error("--scattering multiple: the LUTs in " + options.luts_dir.value_or("memory") +
+                  " were baked with multiple_scattering \"none\"");
   }
   const AtmosphereParams& params = luts ? luts->params() : options.params;
 
   // ---- evaluate (rows are independent: split over threads)
   std::vector<RadianceTransmittance> results(rows.size());
+  std::vector<char> clamped(rows.size(), 0);
+  // reference + multiple: Monte Carlo, with its standard error as three more columns. Every row
+  // uses the same seed, so a row's value does not depend on the rows around it.
+  const bool monte_carlo = options.method == Method::reference && options.multiple_scattering;
+  std::vector<Rgb> radiance_stderr(monte_carlo ? rows.size() : 0);
   const double deg = std::numbers::pi / 180.0;
   auto evaluate = [&](size_t i) {
     const Row& row = rows[i];
@@ -150,12 +165,27 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
                                              row.sun_zenith_deg * deg, row.azimuth_deg * deg, row.distance_m);
     const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), params.bottom_radius, params.top_radius);
     switch (options.method) {
-      case Method::reference: results[i] = reference_single_scattering(params, seg); break;
+      case Method::reference:
+        if (monte_carlo) {
+          MonteCarloOptions mc;
+          mc.paths = options.monte_carlo_paths;
+          mc.seed = options.seed;
+          mc.threads = rows.size() < 16 ? options.threads : 1;  // few rows run on one outer thread
+          const MonteCarloEstimate e = monte_carlo_radiance(params, seg, mc);
+          results[i] = {e.radiance, e.transmittance};
+          radiance_stderr[i] = e.standard_error;
+        } else {
+          results[i] = reference_single_scattering(params, seg);
+        }
+        break;
       case Method::seed:
         results[i] = seed_single_scattering(params, seg, {options.in_scatter_samples, options.optical_depth_samples});
         break;
       case Method::raymarch: results[i] = raymarch_single_scattering(*luts, seg, options.in_scatter_samples); break;
-      case Method::lut: break;
+      case Method::lut:
+        results[i] = luts->radiance_along(seg, options.multiple_scattering);
+        if (seg.in_air && !luts->in_scattering_domain(seg.r, seg.mu_s)) clamped[i] = 1;
+        break;
     }
   };
   unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
@@ -170,7 +200,8 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
   // ---- write
   std::ostringstream text;
   text << header_line.substr(0, header_line.find_last_not_of("\r") + 1)
-       << ",radiance_r,radiance_g,radiance_b,transmittance_r,transmittance_g,transmittance_b\n";
+       << ",radiance_r,radiance_g,radiance_b,transmittance_r,transmittance_g,transmittance_b"
+       << (monte_carlo ? ",radiance_stderr_r,radiance_stderr_g,radiance_stderr_b\n" : "\n");
   char buffer[64];
   for (size_t i = 0; i < rows.size(); ++i) {
     for (size_t k = 0; k < rows[i].fields.size(); ++k) text << (k ? "," : "") << rows[i].fields[k];
@@ -182,10 +213,18 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
       std::snprintf(buffer, sizeof buffer, ",%.10g", results[i].transmittance[c]);
       text << buffer;
     }
+    for (int c = 0; c < (monte_carlo ? 3 : 0); ++c) {
+      std::snprintf(buffer, sizeof buffer, ",%.10g", radiance_stderr[i][c]);
+      text << buffer;
+    }
     text << '\n';
   }
   out << text.str();
-  (void)err;
+  const size_t n_clamped = static_cast<size_t>(std::count(clamped.begin(), clamped.end(), 1));
+  if (n_clamped > 0)
+    err << "atmolut query: " << n_clamped << " of " << rows.size()
+        << " rows lie outside what the LUTs were baked for (camera altitude or sun below the scene's range) and "
+           "were clamped to the table's edge\n";
 }
 
 }  // namespace atmolut::cli

@@ -1,5 +1,6 @@
 #pragma once
 // `atmolut query`: rays in (CSV on stdin), radiance and transmittance out (CSV on stdout).
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -19,6 +20,8 @@ struct QueryOptions {
   bool multiple_scattering = false;
   int in_scatter_samples = 30;          // --samples N_in[,N_od]
   int optical_depth_samples = 20;
+  std::uint64_t monte_carlo_paths = 16384;  // --samples N for --method reference --scattering multiple
+  std::uint64_t seed = 1;                   // --seed: of those Monte Carlo paths
   int threads = 0;
 };
 

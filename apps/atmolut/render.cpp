@@ -59,7 +59,9 @@ void run_render(const AtmosphereParams& params_in, const std::optional<std::stri
       }
       const ViewRay ray{camera, dir, sun, -1.0};
       const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
-      const RadianceTransmittance result = raymarch_single_scattering(luts, seg, o.in_scatter_samples);
+      // The LUTs (all baked orders) when the set has them; else a single-scattering ray-march.
+      const RadianceTransmittance result =
+          luts.scattering() ? luts.radiance_along(seg) : raymarch_single_scattering(luts, seg, o.in_scatter_samples);
       for (int c = 0; c < 3; ++c)
         pixels[(size_t(y) * n + x) * 3 + c] = to_display(result.radiance[c] / p.solar_irradiance[c], o.exposure);
     }
@@ -77,7 +79,10 @@ void run_render(const AtmosphereParams& params_in, const std::optional<std::stri
   if (!out->open(o.out_path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close())
     throw Error(o.out_path + ": " + out->geterror());
   log << "wrote " << o.out_path << " (" << n << "x" << n << ", " << o.view << " view, sun zenith "
-      << o.sun_zenith_deg << " deg, raymarch " << o.in_scatter_samples << " samples)\n";
+      << o.sun_zenith_deg << " deg, "
+      << (luts.scattering() ? "in-scatter LUTs, multiple scattering " + luts.record().multiple_scattering
+                            : "raymarch " + std::to_string(o.in_scatter_samples) + " samples")
+      << ")\n";
 }
 
 }  // namespace atmolut::cli

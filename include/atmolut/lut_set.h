@@ -48,10 +48,12 @@ class LutSet {
   // integration of the in-scatter sources (single scattering exactly, with the planet's shadow;
   // multiple scattering from the baked sources) where it is not, so it is never negative and has
   // no stripe at the horizon.
-  RadianceTransmittance radiance_along(const AirSegment& segment) const;
+  // include_multiple = false gives order 1 alone.
+  RadianceTransmittance radiance_along(const AirSegment& segment, bool include_multiple = true) const;
   // The same for a world-space view ray: a camera on the ground, in the air or in space (a ray
   // that misses the atmosphere gives radiance 0, transmittance 1).
-  RadianceTransmittance sky(const ViewRay& ray, const glm::dvec3& planet_center = glm::dvec3(0.0)) const;
+  RadianceTransmittance sky(const ViewRay& ray, const glm::dvec3& planet_center = glm::dvec3(0.0),
+                            bool include_multiple = true) const;
   // Direct sunlight on a horizontal surface at radius r (disk-averaged transmittance, the part
   // of the disk below the horizon hidden), in units of solar_irradiance.
   Rgb sun_irradiance(double r, double mu_s) const;
@@ -63,7 +65,7 @@ class LutSet {
   // Whether (r, mu_s) lies inside what the 4D table covers; outside, lookups are clamped to its edge.
   bool in_scattering_domain(double r, double mu_s) const;
   // Radiance for unit solar irradiance from the 4D table for a whole ray (phase functions applied).
-  Rgb table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const;
+  Rgb table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple = true) const;
   // The table's multiple scattering (orders >= 2) alone, unit solar irradiance.
   Rgb table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const;
 

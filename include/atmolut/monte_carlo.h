@@ -12,7 +12,8 @@
 // cosine-weighted ground bounces, next-event estimation towards the sun at every air scattering
 // event and every ground bounce (transmittance to the sun from converged quadrature), Russian
 // roulette on low throughput. Unbiased up to the quadrature tolerance of the transmittances
-// (relative 1e-9) and the sun transmittance being taken as 0 where its optical depth exceeds 100.
+// (1e-9 in optical depth) and the sun transmittance being taken as 0 where its optical depth
+// exceeds 100 (exp(-100) ~ 4e-44).
 #include <cstdint>
 
 #include "atmolut/geometry.h"
@@ -28,7 +29,8 @@ struct MonteCarloOptions {
                                   // only; n: orders 1..n. A ground reflection counts as an event (Bruneton's orders).
   int threads = 1;                // 0 = all cores
   // > 0: stop early, once the standard error of every channel is at most this fraction of its
-  // mean (checked after 1024 paths, then each time the count doubles; `paths` is the most traced).
+  // mean (checked after 1024 paths, then after rounds sized from the errors so far, each adding a
+  // quarter to all of the paths done; `paths` is the most traced).
   // (A channel that got no light at all meets it.) 0: trace exactly `paths`.
   double target_relative_error = 0.0;
 };

@@ -1,0 +1,118 @@
+// Multiple scattering (fast and exact) against the Monte Carlo reference, on 72 views per preset:
+// cameras on the ground, at 1/6 and 5/6 of the shell and in space, sun high, low and set.
+//
+// CI (label accuracy): the Monte Carlo runs with fixed seeds to about 2 % standard error, and the
+// bounds include that noise. ATMOLUT_LONG_TESTS (label long): 0.3 % standard error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <atmolut/accuracy.h>
+#include <atmolut/lut_set.h>
+#include <atmolut/monte_carlo.h>
+
+using namespace atmolut;
+
+namespace {
+
+#ifdef ATMOLUT_LONG_TESTS
+constexpr double kMonteCarloError = 0.003;
+#else
+constexpr double kMonteCarloError = 0.02;
+#endif
+
+struct Reference {
+  std::vector<ViewAngles> views;
+  std::vector<RadianceTransmittance> values;
+  double worst_relative_error = 0.0;  // of the Monte Carlo means, over views and channels
+};
+
+Reference monte_carlo(const AtmosphereParams& p) {
+  Reference ref;
+  ref.views = multiple_scattering_test_views(p);
+  for (size_t i = 0; i < ref.views.size(); ++i) {
+    MonteCarloOptions o;
+    o.paths = std::uint64_t(1) << 24;
+    o.target_relative_error = kMonteCarloError;
+    o.threads = 0;
+    o.seed = 1000 + i;
+    const MonteCarloEstimate e = monte_carlo_radiance(p, ref.views[i].ray(p), o);
+    ref.values.push_back({e.radiance, e.transmittance});
+    for (int c = 0; c < 3; ++c)
+      if (e.radiance[c] > 0.0) ref.worst_relative_error = std::max(ref.worst_relative_error, e.standard_error[c] / e.radiance[c]);
+  }
+  return ref;
+}
+
+struct Quantiles {
+  double p50, p95, max;
+};
+Quantiles errors_against(const LutSet& luts, const Reference& ref) {
+  std::vector<RadianceTransmittance> v;
+  for (const ViewAngles& view : ref.views) v.push_back(luts.sky(view.ray(luts.params())));
+  std::vector<double> e = compare_radiance(v, ref.values).per_row;
+  if (std::getenv("ATMOLUT_TEST_VERBOSE"))
+    for (size_t i = 0; i < e.size(); ++i)
+      std::printf("  %s alt %.4g vz %.2f sz %.1f az %.0f: mc %.4e %.4e %.4e lut %.4e %.4e %.4e err %.3f\n",
+                  luts.record().multiple_scattering.c_str(), ref.views[i].altitude_m, ref.views[i].view_zenith * 57.29578,
+                  ref.views[i].sun_zenith * 57.29578, ref.views[i].azimuth * 57.29578, ref.values[i].radiance[0],
+                  ref.values[i].radiance[1], ref.values[i].radiance[2], v[i].radiance[0], v[i].radiance[1],
+                  v[i].radiance[2], e[i]);
+  std::sort(e.begin(), e.end());
+  return {e[e.size() / 2], e[size_t(0.95 * double(e.size()))], e.back()};
+}
+
+AtmosphereParams with_mode(AtmosphereParams p, MultipleScattering mode, int orders) {
+  p.scene.multiple_scattering = mode;
+  p.scene.orders = orders;
+  return p;
+}
+
+struct Bounds {
+  const char* name;
+  double exact_p95, exact_max, fast_p95, fast_max;  // just above what was measured (issue note)
+};
+
+}  // namespace
+
+class MultipleScatteringMonteCarlo : public ::testing::TestWithParam<Bounds> {};
+
+TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
+  const Bounds b = GetParam();
+  const AtmosphereParams p = preset(b.name);
+  const Reference ref = monte_carlo(p);
+  const LutSet exact = bake(with_mode(p, MultipleScattering::exact, 0));
+  const LutSet exact4 = bake(with_mode(p, MultipleScattering::exact, 4));
+  const LutSet fast = bake(with_mode(p, MultipleScattering::fast, 0));
+  const Quantiles e = errors_against(exact, ref), e4 = errors_against(exact4, ref), f = errors_against(fast, ref);
+  // Truncation at 4 orders, measured against the converged orders (no Monte Carlo noise).
+  std::vector<RadianceTransmittance> a, c;
+  for (const ViewAngles& view : ref.views) {
+    a.push_back(exact4.sky(view.ray(p)));
+    c.push_back(exact.sky(view.ray(p)));
+  }
+  const RadianceErrors truncation = compare_radiance(a, c);
+  std::printf("%s: %zu views, Monte Carlo standard error <= %.3f\n", b.name, ref.views.size(), ref.worst_relative_error);
+  std::printf("%s: exact (%d orders) p50 %.3e p95 %.3e max %.3e\n", b.name, exact.record().orders, e.p50, e.p95, e.max);
+  std::printf("%s: exact (4 orders) p50 %.3e p95 %.3e max %.3e; truncation at 4 orders p50 %.3e p99 %.3e max %.3e\n",
+              b.name, e4.p50, e4.p95, e4.max, truncation.radiance.p50, truncation.radiance.p99, truncation.radiance.max);
+  std::printf("%s: fast p50 %.3e p95 %.3e max %.3e\n", b.name, f.p50, f.p95, f.max);
+  EXPECT_LE(e.p95, b.exact_p95);
+  EXPECT_LE(e.max, b.exact_max);
+  EXPECT_LE(f.p95, b.fast_p95);
+  EXPECT_LE(f.max, b.fast_max);
+}
+
+#ifdef ATMOLUT_LONG_TESTS
+INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
+                         ::testing::Values(Bounds{"earth", 0.05, 0.1, 0.2, 0.6}, Bounds{"mars", 0.05, 0.1, 0.2, 0.6},
+                                           Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+#else
+INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
+                         ::testing::Values(Bounds{"earth", 0.06, 0.12, 0.2, 0.6}, Bounds{"mars", 0.06, 0.12, 0.2, 0.6}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+#endif
