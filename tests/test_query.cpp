@@ -158,3 +158,48 @@ TEST(Query, MethodsAgreeOnAnEasyRay) {
   EXPECT_NEAR(radiance_r(run(csv, options(cli::Method::seed))), ref, 0.03 * ref);
   EXPECT_NEAR(radiance_r(run(csv, options(cli::Method::raymarch))), ref, 0.03 * ref);
 }
+
+TEST(Query, ReferenceMultipleIsMonteCarloWithStandardErrors) {
+  // --method reference --scattering multiple: the Monte Carlo reference, with three more
+  // columns (its standard error) after the standard ones; --samples is paths per row.
+  cli::QueryOptions o = options(cli::Method::reference);
+  o.multiple_scattering = true;
+  o.monte_carlo_paths = 512;
+  const std::string csv = "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,60,30,90\n0,180,30,0\n";
+  const std::string out = run(csv, o);
+  std::istringstream lines(out);
+  std::string header, line, empty_row;
+  std::getline(lines, header);
+  EXPECT_EQ(header,
+            "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg,radiance_r,radiance_g,radiance_b,transmittance_r,"
+            "transmittance_g,transmittance_b,radiance_stderr_r,radiance_stderr_g,radiance_stderr_b");
+  std::getline(lines, line);
+  std::getline(lines, empty_row);
+  EXPECT_EQ(empty_row, "0,180,30,0,0,0,0,1,1,1,0,0,0");  // from the ground downward: no air
+  auto fields = [](const std::string& row) {
+    std::vector<std::string> f;
+    std::istringstream ss(row);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> mc = fields(line);
+  ASSERT_EQ(mc.size(), 13u) << line;
+  // Against single scattering of the same row: the same transmittance (the same deterministic
+  // reference), more radiance (orders >= 2 add about 30-70 % here, far above 512 paths' noise),
+  // and a standard error that is positive and a few percent.
+  std::string single_out = run(csv, options(cli::Method::reference));
+  single_out = single_out.substr(single_out.find('\n') + 1);
+  const std::vector<std::string> single = fields(single_out.substr(0, single_out.find('\n')));
+  ASSERT_EQ(single.size(), 10u);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(mc[7 + c], single[7 + c]);
+    const double radiance = std::stod(mc[4 + c]), stderr_c = std::stod(mc[10 + c]);
+    EXPECT_GT(radiance, 1.15 * std::stod(single[4 + c])) << c;
+    EXPECT_GT(stderr_c, 0.0);
+    EXPECT_LT(stderr_c, 0.05 * radiance);
+  }
+  // Fixed seed: reproducible; another seed gives other numbers.
+  EXPECT_EQ(run(csv, o), out);
+  o.seed = 2;
+  EXPECT_NE(run(csv, o), out);
+}
