@@ -83,7 +83,10 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
   const double d = distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
   const double d_min = top_radius - r, d_max = rho + H;
   const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
-  return mu_texels / 2 + half_last * x;
+  // sqrt: near the zenith d - d_min grows with the square of the angle, so a linear map gave
+  // the whole cone within 28 degrees of the zenith a single texel interval at the ground (on a
+  // 1e9 m planet the table was 20 % low at 60 degrees; now 0.05 %).
+  return mu_texels / 2 + half_last * std::sqrt(x);
 }
 
 double scattering_mu_from_index(double bottom_radius, double top_radius, double r, double mu_index, int mu_texels,
@@ -102,7 +105,8 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
     return d == 0.0 ? -1.0 : clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d));
   }
   ray_hits_ground = false;
-  const double x = std::clamp((mu_index - half) / half_last, 0.0, 1.0);
+  const double x_warped = std::clamp((mu_index - half) / half_last, 0.0, 1.0);
+  const double x = x_warped * x_warped;
   const double d_min = top_radius - r, d_max = rho + H;
   const double d = d_min + x * (d_max - d_min);
   return d == 0.0 ? 1.0 : clamp_cosine((H * H - rho * rho - d * d) / (2.0 * r * d));

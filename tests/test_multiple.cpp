@@ -149,10 +149,10 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
     const double e = p.solar_irradiance[c];
     std::printf("ground irradiance channel %d: sky lut %.5f mc %.5f (+- %.5f), direct lut %.5f reference %.5f (of E)\n", c,
                 sky[c] / e, mc.radiance[c] / e, mc.standard_error[c] / e, direct[c] / e, t[c]);
-    // Measured: the LUT's sky irradiance is 10.5 %, 12.3 % and 15.4 % below the Monte Carlo's
-    // (R, G, B; Monte Carlo standard error under 1 %), the multiple-scattering deficit of the
-    // exact mode seen in the view test; the bound is 3 sigma plus 20 % until that is fixed.
-    EXPECT_NEAR(sky[c], mc.radiance[c], 3.0 * mc.standard_error[c] + 0.2 * mc.radiance[c]);
+    // Measured: the LUT's sky irradiance is 0.4 %, 0.8 % and 2.2 % below the Monte Carlo's
+    // (R, G, B; standard error < 1 %). Before the sky half's sqrt mu mapping it was 10-15 % low:
+    // on this planet the table was 20 % low at 60 degrees from the zenith.
+    EXPECT_NEAR(sky[c], mc.radiance[c], 3.0 * mc.standard_error[c] + 0.02 * mc.radiance[c]);
     EXPECT_NEAR(direct[c] / e, t[c], 1e-3 * t[c]);
   }
 }

@@ -99,7 +99,7 @@ TEST_P(SingleScatteringLut, AgainstReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, SingleScatteringLut,
-                         // Measured: earth p99 6.8e-3 max 2.0e-2 (targets 1e-2, 3e-2); mars 7.3e-3, 2.5e-2; seed 4.8e-2,
+                         // Measured: earth p99 7.3e-3 max 1.9e-2 (targets 1e-2, 3e-2); mars 7.7e-3, 2.5e-2; seed 4.8e-2,
                          // 1.1e-1 (no target: 8 m planet, optically thick).
                          ::testing::Values(SingleBound{"earth", 10000, 8e-3, 2.5e-2}, SingleBound{"mars", 3000, 9e-3, 3e-2},
                                            SingleBound{"seed", 3000, 6e-2, 1.5e-1}),
