@@ -405,6 +405,25 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   ScatteringLut previous;  // L_{n-1} for n > 2
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
   for (int n = 2; n <= max_order; ++n) {
+    // The light of order n - 1 arriving at radius r from direction dir (looking along it), and,
+    // from below, the ground's reflection of the irradiance of order n - 2.
+    auto incoming_light = [&](double r, double mu_s, const Direction& dir) {
+      const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+      Rgb l(0.0);
+      if (n == 2) {
+        l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
+      } else {
+        Rgb q[1];
+        previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
+        l = q[0];
+      }
+      if (dir.hits_ground) {
+        const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
+        const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
+        l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
+      }
+      return l;
+    };
     // Scattering density J_n: the light of order n - 1 arriving from every
     // direction (and, from below, the ground's reflection of the irradiance of order n - 2),
     // scattered once more towards the view.
@@ -422,22 +441,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       sphere_directions(r, R_g, 8, 16, false, dirs);
       std::vector<Rgb> incoming(dirs.size());
       for (size_t k = 0; k < dirs.size(); ++k) {
-        const Direction& dir = dirs[k];
-        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
-        Rgb l(0.0);
-        if (n == 2) {
-          l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
-        } else {
-          Rgb q[1];
-          previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
-          l = q[0];
-        }
-        if (dir.hits_ground) {
-          const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
-          const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
-          l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
-        }
-        incoming[k] = l;
+        incoming[k] = incoming_light(r, mu_s, dirs[k]);
       }
       const Columns dens = densities_at_altitude(p, r - R_g);
       const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
@@ -490,21 +494,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           sphere_directions(r, R_g, 8, 16, false, dirs);
           Rgb mean(0.0);
           for (const Direction& dir : dirs) {
-            const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
-            Rgb l(0.0);
-            if (n == 2) {
-              l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
-            } else {
-              Rgb q[1];
-              previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
-              l = q[0];
-            }
-            if (dir.hits_ground) {
-              const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
-              const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
-              l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
-            }
-            mean += l * (dir.weight / (4.0 * kPi));
+            mean += incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));
           }
           for (int c = 0; c < 3; ++c) psi[(size_t(ri) * transfer_mu_s + mi) * 3 + c] += static_cast<float>(mean[c]);
         }
