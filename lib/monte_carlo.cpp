@@ -119,16 +119,16 @@ double hg_sampling_pdf(double cos_theta, double g) {
 // with s = t + r mu and r_min = r sqrt(1 - mu^2), when it first descends.
 struct RayAltitude {
   RayAltitude(double r, double mu, double bottom_radius)
-      : r0(r), b(r * mu), h0(r - bottom_radius), descends(mu < 0.0),
+      : r0(r), mu0(mu), b(r * mu), h0(r - bottom_radius), descends(mu < 0.0),
         r_min(r * safe_sqrt((1.0 - mu) * (1.0 + mu))),
         h_min(((r - bottom_radius) * (r + bottom_radius) - b * b) / (r_min + bottom_radius)) {}
   double operator()(double t) const {
-    if (!descends) return h0 + t * (t + 2.0 * b) / (radius_at(r0, b / r0, t) + r0);
+    if (!descends) return h0 + t * (t + 2.0 * b) / (radius_at(r0, mu0, t) + r0);
     const double s = t + b;
     const double denominator = std::sqrt(r_min * r_min + s * s) + r_min;
     return denominator > 0.0 ? h_min + s * s / denominator : h_min;
   }
-  double r0, b, h0;
+  double r0, mu0, b, h0;
   bool descends;
   double r_min, h_min;
 };
@@ -424,9 +424,10 @@ struct FlightResult {
 // probabilities from the throughput-weighted coefficients of all three channels, absorption is
 // a weight). On a scattering event `w` becomes the throughput before the scattering coefficient
 // (w / (majorant * P_scatter)); the vertex then applies the coefficients.
-// With force_collision the first tentative collision is drawn within the flight (from the
-// majorant's exponential truncated to the flight, weight 1 - exp(-majorant optical depth)), so
-// a flight through thin air still yields an event: the first vertex of an irradiance path.
+// With force_collision the first tentative collision of a thin flight that would otherwise
+// escape is drawn within it (from the majorant's exponential truncated to the flight, weight
+// 1 - exp(-majorant optical depth)): fewer paths are lost to space, more reach the thin, sunlit
+// air above a shadow (twilight), and an irradiance path always gets its first event.
 FlightResult fly(const Medium& m, const glm::dvec3& origin, const glm::dvec3& dir, Rgb& w, Rng& rng,
                  bool start_on_ground = false, bool force_collision = false) {
   const double Rg = m.bottom_radius(), Rt = m.top_radius();
@@ -481,11 +482,14 @@ FlightResult fly(const Medium& m, const glm::dvec3& origin, const glm::dvec3& di
 
   size_t k = 0;     // current piece
   double t = 0.0;   // current distance
+  // Forcing pays where the flight is optically thin; past a majorant optical depth of 3 (a
+  // collision is 95 % sure anyway) the flight is tracked as usual. A flight towards the ground is
+  // never forced: its ground branch must keep its chance.
+  double tau = 0.0;
+  if (force_collision && !hits_ground)
+    while (tau < 3.0 && make_piece()) tau += pieces.back().majorant * (pieces.back().b - pieces.back().a);
+  force_collision = force_collision && !hits_ground && !(made_to < d) && tau < 3.0;
   if (force_collision) {
-    while (make_piece()) {
-    }
-    double tau = 0.0;
-    for (const Piece& p : pieces) tau += p.majorant * (p.b - p.a);
     if (tau > 0.0) {
       const double hit_probability = -std::expm1(-tau);
       w = w * hit_probability;
@@ -612,7 +616,7 @@ Rgb trace(const Medium& m, Vertex v, Rng& rng, int max_events, int events = 1) {
       if (rng.uniform() >= kLongPathSurvival) break;
       w = w / kLongPathSurvival;
     }
-    const FlightResult f = fly(m, v.x, dir, w, rng, on_ground);
+    const FlightResult f = fly(m, v.x, dir, w, rng, on_ground, true);
     if (f.end == FlightEnd::scattered) {
       v.in_air = true;
       v.x = v.x + dir * f.distance;
@@ -783,6 +787,9 @@ void check_options(const MonteCarloOptions& o) {
   if (o.threads < 0) throw Error("monte carlo: threads must be >= 0 (0 = all cores)");
   if (!(o.target_relative_error >= 0.0) || !std::isfinite(o.target_relative_error))
     throw Error("monte carlo: target_relative_error must be finite and >= 0 (0 = run all paths)");
+  for (int c = 0; c < 3; ++c)
+    if (!(o.target_absolute_error[c] >= 0.0) || !std::isfinite(o.target_absolute_error[c]))
+      throw Error("monte carlo: target_absolute_error must be finite and >= 0");
   if ((o.paths - 1) / kBlockPaths >= static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
     throw Error("monte carlo: too many paths");
 }
@@ -795,7 +802,8 @@ template <class Path>
 void estimate(const MonteCarloOptions& o, MonteCarloEstimate& out, Path&& path) {
   Accumulator total;
   std::uint64_t done = 0;
-  std::uint64_t round = o.target_relative_error > 0.0 ? std::min<std::uint64_t>(o.paths, 1024) : o.paths;
+  const bool targeted = o.target_relative_error > 0.0 || max3(o.target_absolute_error) > 0.0;
+  std::uint64_t round = targeted ? std::min<std::uint64_t>(o.paths, 1024) : o.paths;
   auto standard_error = [&](int c) {
     return total.n > 1.0 ? std::sqrt(std::max(total.m2[c], 0.0) / (total.n * (total.n - 1.0)))
                          : std::numeric_limits<double>::infinity();
@@ -816,12 +824,13 @@ void estimate(const MonteCarloOptions& o, MonteCarloEstimate& out, Path&& path) 
     });
     for (const Accumulator& a : partial) total.merge(a);
     done += count;
-    if (o.target_relative_error > 0.0) {
+    if (targeted) {
       // Paths the worst channel needs if its per-path spread holds (1/sqrt(n) law), 5 % more;
       // the next round adds between a quarter of and as many paths as are done.
       double ratio = 0.0;
       for (int c = 0; c < 3; ++c) {
-        const double se = standard_error(c), goal = o.target_relative_error * total.mean[c];
+        const double se = standard_error(c);
+        const double goal = std::max(o.target_relative_error * total.mean[c], o.target_absolute_error[c]);
         if (se > goal) ratio = std::max(ratio, goal > 0.0 ? (se / goal) * (se / goal) : 4.0);
       }
       if (ratio == 0.0) break;

@@ -78,7 +78,10 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
     const double d = distance_to_bottom_boundary(r, std::min(mu, horizon_mu(r, bottom_radius)), bottom_radius);
     const double d_min = r - bottom_radius, d_max = rho;
     const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
-    return half_last * (1.0 - x);
+    // sqrt, as for the sky half: near the nadir d - d_min grows with the square of the angle
+    // (a linear map gave the cone within 26 degrees of the nadir one texel at the top; the
+    // orders of scattering lost 16 % of the light they send up in a plane-parallel atmosphere).
+    return half_last * (1.0 - std::sqrt(x));
   }
   const double d = distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
   const double d_min = top_radius - r, d_max = rho + H;
@@ -98,7 +101,8 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
   const double half_last = half - 1;
   if (mu_index < half) {
     ray_hits_ground = true;
-    const double x = std::clamp(1.0 - mu_index / half_last, 0.0, 1.0);
+    const double x_warped = std::clamp(1.0 - mu_index / half_last, 0.0, 1.0);
+    const double x = x_warped * x_warped;
     const double d_min = r - bottom_radius, d_max = rho;
     const double d = d_min + x * (d_max - d_min);
     // R_g^2 = r^2 + d^2 + 2 r d mu.

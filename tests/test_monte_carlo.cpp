@@ -318,17 +318,17 @@ TEST(MonteCarlo, SingleScatteringLimitMatchesTheReference) {
 
 TEST(MonteCarlo, EnergyIsConservedInAPlaneParallelAtmosphere) {
   // 16 Gauss-Legendre nodes per hemisphere, 8192 paths each. Measured residuals (of E, per
-  // channel): -2.4e-5, -8.8e-5, -5.1e-5 with sigma 3.2e-5, 8.3e-5, 3.5e-4 (z -0.76, -1.05,
-  // -0.15); quadrature error of 16 nodes on the single-scattered flux 1.6e-5, 1.5e-5, 0.9e-5
-  // (8 nodes would be 1.4e-4: the horizon). The bound (3 sigma + 2x quadrature) is 0.2-0.9 % of
+  // channel): -0.8e-5, -4.0e-5, -1.45e-4 with sigma 3.1e-5, 7.2e-5, 2.6e-4 (z -0.28, -0.56,
+  // -0.56); quadrature error of 16 nodes on the single-scattered flux 1.6e-5, 1.5e-5, 0.9e-5
+  // (8 nodes would be 1.4e-4: the horizon). The bound (3 sigma + 2x quadrature) is 0.2-0.4 % of
   // the scattered flux E (1 - T).
   check_energy_conservation(16, 8192, 3.0);
 }
 
 TEST(MonteCarlo, SkyIrradianceMatchesAHemisphereOfRadiance) {
   // Sun at the zenith, ground: 16 nodes x 4096 paths against 65536 irradiance paths, measured
-  // z +0.26, +0.14, +0.06 (quadrature error 2e-6); sun at 60 degrees, 1 km up: 10 x 10 nodes x
-  // 1024 paths against 65536 paths, z +0.18, +0.81, +1.67 (quadrature error 5e-6).
+  // z +0.43, +0.39, +0.55 (quadrature error 2e-6); sun at 60 degrees, 1 km up: 10 x 10 nodes x
+  // 1024 paths against 65536 paths, z -0.16, +0.72, +1.00 (quadrature error 5e-6).
   check_sky_irradiance_symmetric(16, 4096, 65536, 3.0);
   check_sky_irradiance_oblique(10, 1024, 65536, 3.0);
 }
@@ -484,6 +484,13 @@ TEST(MonteCarlo, TargetRelativeErrorStopsEarly) {
   EXPECT_GE(e.paths, 1024u);
   EXPECT_LT(e.paths, o.paths);
   for (int c = 0; c < 3; ++c) EXPECT_LE(e.standard_error[c], 0.01 * e.radiance[c]);
+  // An absolute target alone: standard errors below 2e-4 (radiance here 0.012-0.08).
+  o.target_relative_error = 0.0;
+  o.target_absolute_error = Rgb(2e-4);
+  const MonteCarloEstimate f = monte_carlo_radiance(p, ray_at(p, 0.0, 60.0, 30.0, 90.0), o);
+  EXPECT_LT(f.paths, o.paths);
+  for (int c = 0; c < 3; ++c) EXPECT_LE(f.standard_error[c], 2e-4);
+  EXPECT_GT(f.standard_error[2], 0.5 * 2e-4);  // and no far lower: it stopped early
 }
 
 TEST(MonteCarlo, OptionsAreChecked) {
@@ -502,6 +509,9 @@ TEST(MonteCarlo, OptionsAreChecked) {
   o.target_relative_error = std::nan("");
   EXPECT_THROW(monte_carlo_radiance(p, ray, o), Error);
   o = {};
+  o.target_absolute_error = Rgb(0.0, -1.0, 0.0);
+  EXPECT_THROW(monte_carlo_radiance(p, ray, o), Error);
+  o = {};
   o.paths = 1;
   const MonteCarloEstimate one = monte_carlo_radiance(p, ray, o);
   EXPECT_EQ(one.paths, 1u);
@@ -513,30 +523,30 @@ TEST(MonteCarlo, OptionsAreChecked) {
 // ---------------------------------------------------------------------------------------- long
 
 TEST(LongMonteCarlo, SingleScatteringLimitIsTight) {
-  // 262144 paths: standard errors 0.02-0.3 % of the value. Measured max |z| 2.67 over 78
+  // 262144 paths: standard errors 0.003-0.28 % of the value. Measured max |z| 2.67 over 78
   // values, mean z^2 1.35.
   const Deviation dev = check_single_scattering_limit(1 << 18, 3.5, 0.003);
   EXPECT_LT(dev.sum_z2 / dev.count, 2.0);
 }
 
 TEST(LongMonteCarlo, EnergyIsConservedInAPlaneParallelAtmosphere) {
-  // 32 nodes x 131072 paths. Measured residuals (of E): -2.6e-6, -6.8e-6, +4.0e-5 with sigma
-  // 5.8e-6, 1.5e-5, 6.1e-5; quadrature error 5.1e-6, 1.1e-6, 2.6e-6.
+  // 32 nodes x 131072 paths. Measured residuals (of E): -4.2e-6, -1.0e-5, -0.8e-5 with sigma
+  // 5.5e-6, 1.3e-5, 4.7e-5 (z -0.77, -0.78, -0.18); quadrature error 5.1e-6, 1.1e-6, 2.6e-6.
   check_energy_conservation(32, 1 << 17, 3.0);
 }
 
 TEST(LongMonteCarlo, SkyIrradianceMatchesAHemisphereOfRadiance) {
-  // 4 sigma: six comparisons whose three channels share their paths. Measured z -2.39, -3.22,
-  // -2.00 (sun at the zenith; a larger run of 8.4e6 irradiance paths against 24 x 262144
-  // radiance paths on conservative_plane_parallel with ground albedo 0.8 agreed within z 0.3,
-  // 0.9, 0.9) and -0.56, -0.06, +0.32
-  // (sun at 60 degrees).
+  // 4 sigma: six comparisons whose three channels share their paths. Measured z -2.15, -2.59,
+  // -1.82 (sun at the zenith: these 1e6 irradiance paths, seed 5, came out low, also in an
+  // earlier version, -3.2 at worst; 2e6 paths of seed 41 against 24 x 131072 radiance paths
+  // give +0.74, +0.12, +0.92, and the radiance quadrature agrees between 24 and 48 nodes
+  // within its noise, 1e-4) and -0.43, +0.31, +0.35 (sun at 60 degrees).
   check_sky_irradiance_symmetric(24, 1 << 15, 1 << 20, 4.0);
   check_sky_irradiance_oblique(16, 1 << 13, 1 << 20, 4.0);
 }
 
 TEST(LongMonteCarlo, SkyIrradianceOfAThinIsotropicSlabIsAnalytic) {
-  // 4.2e6 paths: measured z -1.92, standard error 0.053 % of the value.
+  // 4.2e6 paths: measured z -1.89, standard error 0.053 % of the value.
   check_thin_slab_irradiance(1 << 22, 3.0);
 }
 

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 
 #include <atmolut/accuracy.h>
+#include <atmolut/geometry.h>
 #include <atmolut/lut_set.h>
 #include <atmolut/monte_carlo.h>
 #include <atmolut/reference.h>
@@ -28,22 +30,38 @@ constexpr double kMonteCarloError = 0.02;
 struct Reference {
   std::vector<ViewAngles> views;
   std::vector<RadianceTransmittance> values;
-  double worst_relative_error = 0.0;  // of the Monte Carlo means, over views and channels
+  double worst_relative_error = 0.0;  // standard error / max(L, 1e-3 P90), over views and channels
 };
 
+// The error measure divides by max(L_ref, 1e-3 P90): a view darker than that floor needs the
+// Monte Carlo's standard error small against the floor only. A first pass of 4096 paths a view
+// estimates P90; the second runs each view until its standard error is kMonteCarloError of
+// max(L, 1e-3 P90) (so deep-twilight views no longer run to the path cap).
 Reference monte_carlo(const AtmosphereParams& p) {
   Reference ref;
   ref.views = multiple_scattering_test_views(p);
+  std::vector<Rgb> rough;
+  for (size_t i = 0; i < ref.views.size(); ++i) {
+    MonteCarloOptions o;
+    o.paths = 4096;
+    o.threads = 0;
+    o.seed = 5000 + i;
+    const MonteCarloEstimate e = monte_carlo_radiance(p, ref.views[i].ray(p), o);
+    rough.push_back(e.radiance);
+  }
+  const Rgb floor = 1e-3 * radiance_p90(rough);
   for (size_t i = 0; i < ref.views.size(); ++i) {
     MonteCarloOptions o;
     o.paths = std::uint64_t(1) << 24;
     o.target_relative_error = kMonteCarloError;
+    o.target_absolute_error = kMonteCarloError * floor;
     o.threads = 0;
     o.seed = 1000 + i;
     const MonteCarloEstimate e = monte_carlo_radiance(p, ref.views[i].ray(p), o);
     ref.values.push_back({e.radiance, e.transmittance});
     for (int c = 0; c < 3; ++c)
-      if (e.radiance[c] > 0.0) ref.worst_relative_error = std::max(ref.worst_relative_error, e.standard_error[c] / e.radiance[c]);
+      ref.worst_relative_error =
+          std::max(ref.worst_relative_error, e.standard_error[c] / std::max(e.radiance[c], floor[c]));
   }
   return ref;
 }
@@ -122,21 +140,94 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
-// The energy-conservation scene of test_monte_carlo.cpp (a 1e9 m planet, plane-parallel in
-// effect; sun at the zenith; no absorption; black ground): the irradiance LUT's ground
-// irradiance, direct and sky, against the Monte Carlo's and the reference's.
+// The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in
+// effect), sun at the zenith, no absorption, black ground, exact multiple scattering.
+static const LutSet& plane_parallel_luts() {
+  static const LutSet luts = [] {
+    AtmosphereParams p = preset("earth");
+    p.bottom_radius = 1e9;
+    p.top_radius = 1e9 + 6e4;
+    p.ozone.reset();
+    p.mie->absorption = Rgb(0.0);
+    p.ground_albedo = Rgb(0.0);
+    p.scene.multiple_scattering = MultipleScattering::exact;
+    p.scene.orders = 0;
+    p.luts.scattering_mu = 128;
+    p.luts.scattering_r = 32;
+    return bake(p);
+  }();
+  return luts;
+}
+
+// Energy is conserved exactly there: the flux leaving through the top plus the sky's flux on
+// the ground equals the scattered flux E (1 - T). Both fluxes from the LUT's radiance (all
+// orders) by a 48-node Gauss-Legendre rule in mu (the radiance is azimuth-symmetric). Exact,
+// no Monte Carlo: it tests the orders of scattering as a whole. Measured residuals +0.22 %,
+// +0.25 %, +0.21 % of the scattered flux (R, G, B) at these sizes (-0.1 % at the default 256 x
+// 64); before the ground half of the mu axis got its sqrt mapping the LUT lost 2.9 %, 3.9 % and
+// 5.9 % (16 % of the multiple scattering that goes up: the nadir cone was one texel).
+TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere) {
+  const LutSet& luts = plane_parallel_luts();
+  const AtmosphereParams& p = luts.params();
+  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  std::vector<double> x(48), w(48);
+  {
+    // Gauss-Legendre on [0, 1] (Newton on P_48).
+    const int n = 48;
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
+      for (int it = 0; it < 100; ++it) {
+        double p1 = 1.0, p2 = 0.0;
+        for (int j = 0; j < n; ++j) {
+          const double p3 = p2;
+          p2 = p1;
+          p1 = ((2.0 * j + 1.0) * z * p2 - j * p3) / (j + 1.0);
+        }
+        dp = n * (z * p1 - p2) / (z * z - 1.0);
+        const double z1 = z;
+        z = z1 - p1 / dp;
+        if (std::abs(z - z1) < 1e-15) break;
+      }
+      x[i] = 0.5 * (1.0 - z);
+      w[i] = 1.0 / ((1.0 - z * z) * dp * dp);
+    }
+  }
+  Rgb up(0.0), down(0.0);
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double mu = x[i];
+    AirSegment s;  // on the ground looking up; the sun at the zenith, so nu = mu
+    s.in_air = true;
+    s.r = R_g;
+    s.mu = mu;
+    s.mu_s = 1.0;
+    s.nu = mu;
+    s.length = distance_to_top_boundary(R_g, mu, R_t);
+    down += luts.radiance_along(s).radiance * (2.0 * std::numbers::pi * mu * w[i]);
+    AirSegment t;  // at the top looking down
+    t.in_air = true;
+    t.r = R_t;
+    t.mu = -mu;
+    t.mu_s = 1.0;
+    t.nu = -mu;
+    t.ray_hits_ground = ray_intersects_ground(R_t, -mu, R_g);
+    t.length = distance_to_nearest_boundary(R_t, -mu, R_g, R_t, t.ray_hits_ground);
+    up += luts.radiance_along(t).radiance * (2.0 * std::numbers::pi * mu * w[i]);
+  }
+  const Rgb transmitted = reference_transmittance(p, R_g, 1.0, p.thickness());
+  for (int c = 0; c < 3; ++c) {
+    const double scattered = 1.0 - transmitted[c];
+    const double residual = (up[c] + down[c]) / p.solar_irradiance[c] - scattered;
+    std::printf("energy channel %d: up %.5f down %.5f scattered %.5f (of E), residual %+.3f %% of the scattered\n", c,
+                up[c] / p.solar_irradiance[c], down[c] / p.solar_irradiance[c], scattered, 100.0 * residual / scattered);
+    EXPECT_LT(std::abs(residual), 0.005 * scattered) << "channel " << c;
+  }
+}
+
+// The irradiance LUT's ground irradiance, direct and sky, against the Monte Carlo's and the
+// reference's, in the same scene.
 TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
-  AtmosphereParams p = preset("earth");
-  p.bottom_radius = 1e9;
-  p.top_radius = 1e9 + 6e4;
-  p.ozone.reset();
-  p.mie->absorption = Rgb(0.0);
-  p.ground_albedo = Rgb(0.0);
-  p.scene.multiple_scattering = MultipleScattering::exact;
-  p.scene.orders = 0;
-  p.luts.scattering_mu = 128;
-  p.luts.scattering_r = 32;
-  const LutSet luts = bake(p);
+  const LutSet& luts = plane_parallel_luts();
+  const AtmosphereParams& p = luts.params();
   MonteCarloOptions o;
   o.paths = std::uint64_t(1) << 22;
   o.target_relative_error = kMonteCarloError / 2.0;
@@ -149,10 +240,10 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
     const double e = p.solar_irradiance[c];
     std::printf("ground irradiance channel %d: sky lut %.5f mc %.5f (+- %.5f), direct lut %.5f reference %.5f (of E)\n", c,
                 sky[c] / e, mc.radiance[c] / e, mc.standard_error[c] / e, direct[c] / e, t[c]);
-    // Measured: the LUT's sky irradiance is 0.4 %, 0.8 % and 2.2 % below the Monte Carlo's
-    // (R, G, B; standard error < 1 %). Before the sky half's sqrt mu mapping it was 10-15 % low:
-    // on this planet the table was 20 % low at 60 degrees from the zenith.
-    EXPECT_NEAR(sky[c], mc.radiance[c], 3.0 * mc.standard_error[c] + 0.02 * mc.radiance[c]);
+    // Measured: the LUT's sky irradiance is within 0.1 % of the Monte Carlo's (R, G, B;
+    // standard error 0.8-1 %). With only the sky half's sqrt mu mapping it was 0.4-2.2 % low,
+    // before it 10-15 % (on this planet the table was 20 % low at 60 degrees from the zenith).
+    EXPECT_NEAR(sky[c], mc.radiance[c], 3.0 * mc.standard_error[c] + 0.005 * mc.radiance[c]);
     EXPECT_NEAR(direct[c] / e, t[c], 1e-3 * t[c]);
   }
 }

@@ -7,7 +7,8 @@
 // Each path starts with an air scattering event on the view segment (so light reflected by the
 // surface the view ray ends on is excluded, as is the sun disk), sampled from a per-segment
 // table with the exact transmittance to the camera; it then walks through the whole atmosphere:
-// free flights by spectral delta tracking under a radially piecewise-constant majorant, phase
+// free flights by spectral delta tracking under a radially piecewise-constant majorant (a thin
+// flight that would escape to space is forced to collide, with the matching weight), phase
 // sampling (Rayleigh exactly, Cornette-Shanks through Henyey-Greenstein and a weight),
 // cosine-weighted ground bounces, next-event estimation towards the sun at every air scattering
 // event and every ground bounce (transmittance to the sun from converged quadrature), Russian
@@ -33,6 +34,10 @@ struct MonteCarloOptions {
   // quarter to all of the paths done; `paths` is the most traced).
   // (A channel that got no light at all meets it.) 0: trace exactly `paths`.
   double target_relative_error = 0.0;
+  // > 0 per channel: a channel also meets the target once its standard error is at most this
+  // (units of the radiance), e.g. 1e-3 of a typical radiance, so that a nearly dark channel
+  // (deep twilight) does not run to `paths`. Alone (relative target 0) it is the only criterion.
+  Rgb target_absolute_error{0.0};
 };
 
 struct MonteCarloEstimate {

@@ -36,11 +36,12 @@ struct ScatteringDomain;
 double scattering_x_r(const ScatteringDomain& domain, double r);
 double scattering_r_from_x(const ScatteringDomain& domain, double x_r);
 // mu: as a texel-index position in [0, n_mu - 1]. Rays that hit the ground use the lower half
-//    [0, n_mu/2 - 1] (index n_mu/2 - 1 straight down, 0 at the horizon), by the distance to the
-//    ground over [r - R_g, rho]; rays that reach the top use the upper half [n_mu/2, n_mu - 1]
-//    (n_mu/2 straight up, n_mu - 1 at the horizon), by the square root of the distance to the
-//    top's position in [R_t - r, rho + H] (Bruneton's linear map left the cone near the zenith
-//    one texel). The half is chosen by ray_hits_ground, decided once by the caller:
+//    [0, n_mu/2 - 1] (index n_mu/2 - 1 straight down, 0 at the horizon), by the square root of
+//    the distance to the ground's position in [r - R_g, rho]; rays that reach the top use the
+//    upper half [n_mu/2, n_mu - 1] (n_mu/2 straight up, n_mu - 1 at the horizon), by the square
+//    root of the distance to the top's position in [R_t - r, rho + H]. (Bruneton's linear maps
+//    left the cones near the zenith and the nadir one texel: the distance grows with the
+//    square of the angle there.) The half is chosen by ray_hits_ground, decided once by the caller:
 //    filtering never crosses the horizon.
 double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
                            int mu_texels);
