@@ -7,59 +7,6 @@
 
 namespace atmolut {
 
-double clamp_cosine(double mu) { return std::clamp(mu, -1.0, 1.0); }
-double safe_sqrt(double x) { return std::sqrt(std::max(x, 0.0)); }
-double clamp_radius(double r, double bottom_radius, double top_radius) {
-  return std::clamp(r, bottom_radius, top_radius);
-}
-
-double horizon_mu(double r, double bottom_radius) {
-  if (r <= bottom_radius) return 0.0;
-  return -safe_sqrt((r - bottom_radius) * (r + bottom_radius)) / r;
-}
-
-// Discriminant of the ground intersection, r^2 mu^2 - (r^2 - R^2), with the difference of squares
-// factored so that it does not cancel for a ray near the horizon.
-static double ground_discriminant(double r, double mu, double bottom_radius) {
-  return r * r * mu * mu - (r - bottom_radius) * (r + bottom_radius);
-}
-
-bool ray_intersects_ground(double r, double mu, double bottom_radius) {
-  return mu < 0.0 && ground_discriminant(r, mu, bottom_radius) >= 0.0;
-}
-
-double distance_to_top_boundary(double r, double mu, double top_radius) {
-  const double discriminant = (top_radius - r) * (top_radius + r) + r * r * mu * mu;
-  const double root = safe_sqrt(discriminant);
-  // For mu > 0 the root -r mu + sqrt(...) cancels; use its conjugate (R^2 - r^2)/(r mu + sqrt).
-  const double d = mu > 0.0 ? (top_radius - r) * (top_radius + r) / (r * mu + root) : -r * mu + root;
-  return std::max(d, 0.0);
-}
-
-double distance_to_bottom_boundary(double r, double mu, double bottom_radius) {
-  const double root = safe_sqrt(ground_discriminant(r, mu, bottom_radius));
-  const double denominator = -r * mu + root;  // > 0 on a ray that hits the ground
-  if (!(denominator > 0.0)) return 0.0;
-  // -r mu - sqrt(...) cancels near the horizon; (r^2 - R^2)/(-r mu + sqrt) does not.
-  return std::max((r - bottom_radius) * (r + bottom_radius) / denominator, 0.0);
-}
-
-double distance_to_nearest_boundary(double r, double mu, double bottom_radius, double top_radius,
-                                    bool ray_hits_ground) {
-  return ray_hits_ground ? distance_to_bottom_boundary(r, mu, bottom_radius)
-                         : distance_to_top_boundary(r, mu, top_radius);
-}
-
-double radius_at(double r, double mu, double d) { return safe_sqrt(d * d + 2.0 * r * mu * d + r * r); }
-
-double mu_at(double r, double mu, double d, double r_d) {
-  return r_d > 0.0 ? clamp_cosine((r * mu + d) / r_d) : 1.0;
-}
-
-double mu_s_at(double r, double mu_s, double nu, double d, double r_d) {
-  return r_d > 0.0 ? clamp_cosine((r * mu_s + d * nu) / r_d) : mu_s;
-}
-
 SphereHits intersect_sphere(const glm::dvec3& origin, const glm::dvec3& dir,
                             const glm::dvec3& center, double radius) {
   // Haines et al.: the discriminant from the centre-to-line offset l, not from (o.d)^2 - (o.o - R^2),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
@@ -26,7 +27,10 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
                 std::to_string(mu_texels_) + " x " + std::to_string(r_texels_) + " texels x " +
                 std::to_string(channels_.size()) + " channels");
   log_texels_.resize(texels_.size());
-  for (size_t i = 0; i < texels_.size(); ++i) log_texels_[i] = texels_[i] > 0.0f ? std::log(texels_[i]) : 0.0f;
+  // A zero column (a ray that misses the ozone layer, say) is -inf: a lookup sees it in the
+  // same cache line as the others and blends that corner linearly instead.
+  for (size_t i = 0; i < texels_.size(); ++i)
+    log_texels_[i] = texels_[i] > 0.0f ? std::log(texels_[i]) : -std::numeric_limits<float>::infinity();
 }
 
 Columns OpticalDepthLut::column_to_top(double r, double mu) const {
@@ -42,22 +46,24 @@ Columns OpticalDepthLut::column_to_top(double r, double mu) const {
   const size_t nc = channels_.size();
   const size_t i00 = (size_t(y0) * mu_texels_ + x0) * nc, i01 = (size_t(y0) * mu_texels_ + x1) * nc;
   const size_t i10 = (size_t(y1) * mu_texels_ + x0) * nc, i11 = (size_t(y1) * mu_texels_ + x1) * nc;
-  const float *t00 = &texels_[i00], *t01 = &texels_[i01], *t10 = &texels_[i10], *t11 = &texels_[i11];
   const float *l00 = &log_texels_[i00], *l01 = &log_texels_[i01], *l10 = &log_texels_[i10], *l11 = &log_texels_[i11];
   // Bilinear in log(column): columns vary exponentially with the lowest altitude a ray reaches,
   // which a linear blend of 256 texels across the horizon band gets wrong by up to 2 % in
   // transmittance; the log blend is exact for one exponential layer along mu. Where a corner
-  // is 0 (a ray that misses the ozone layer, say) the blend falls back to linear.
+  // is 0 (-inf here) the blend falls back to linear. Single precision: the texels are floats.
+  const float gx = static_cast<float>(fx), gy = static_cast<float>(fy);
+  constexpr float kZero = -std::numeric_limits<float>::infinity();
   for (size_t c = 0; c < nc; ++c) {
-    if (t00[c] > 0.0f && t01[c] > 0.0f && t10[c] > 0.0f && t11[c] > 0.0f) {
-      const double row0 = l00[c] + (double(l01[c]) - l00[c]) * fx;
-      const double row1 = l10[c] + (double(l11[c]) - l10[c]) * fx;
-      out[channels_[c]] = std::exp(row0 + (row1 - row0) * fy);
+    if (l00[c] > kZero && l01[c] > kZero && l10[c] > kZero && l11[c] > kZero) {
+      const float row0 = l00[c] + (l01[c] - l00[c]) * gx;
+      const float row1 = l10[c] + (l11[c] - l10[c]) * gx;
+      out[channels_[c]] = std::exp(row0 + (row1 - row0) * gy);
       continue;
     }
-    const double row0 = t00[c] + (t01[c] - t00[c]) * fx;
-    const double row1 = t10[c] + (t11[c] - t10[c]) * fx;
-    out[channels_[c]] = row0 + (row1 - row0) * fy;
+    const float t00 = std::exp(l00[c]), t01 = std::exp(l01[c]), t10 = std::exp(l10[c]), t11 = std::exp(l11[c]);
+    const float row0 = t00 + (t01 - t00) * gx;
+    const float row1 = t10 + (t11 - t10) * gx;
+    out[channels_[c]] = row0 + (row1 - row0) * gy;
   }
   return out;
 }

@@ -163,12 +163,16 @@ double ray_length_factor(double bottom_radius, double top_radius, double d) {
   return -std::expm1(-std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius));
 }
 
+double sun_angle_mu_s_index(double mu_s_min, double mu_s, int mu_s_texels) {
+  return std::clamp((mu_s - mu_s_min) / (1.0 - mu_s_min), 0.0, 1.0) * (mu_s_texels - 1);
+}
+double sun_angle_r_index(double bottom_radius, double top_radius, double r, int r_texels) {
+  const double H = shell_h(bottom_radius, top_radius);
+  return std::clamp(rho_of(bottom_radius, clamp_radius(r, bottom_radius, top_radius)) / H, 0.0, 1.0) * (r_texels - 1);
+}
 glm::dvec2 sun_angle_index(double bottom_radius, double top_radius, double mu_s_min, double r, double mu_s,
                            int mu_s_texels, int r_texels) {
-  const double H = shell_h(bottom_radius, top_radius);
-  const double x_r = std::clamp(rho_of(bottom_radius, clamp_radius(r, bottom_radius, top_radius)) / H, 0.0, 1.0);
-  const double x_mu_s = std::clamp((mu_s - mu_s_min) / (1.0 - mu_s_min), 0.0, 1.0);
-  return {x_mu_s * (mu_s_texels - 1), x_r * (r_texels - 1)};
+  return {sun_angle_mu_s_index(mu_s_min, mu_s, mu_s_texels), sun_angle_r_index(bottom_radius, top_radius, r, r_texels)};
 }
 
 void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double mu_s_min, glm::dvec2 index,

@@ -48,24 +48,6 @@ double component_phase(const Component& component, double nu) {
   return 0.0;
 }
 
-Columns& Columns::operator+=(const Columns& o) {
-  for (int i = 0; i < kComponentCount; ++i) m[i] += o.m[i];
-  return *this;
-}
-Columns Columns::operator+(const Columns& o) const {
-  Columns c = *this;
-  return c += o;
-}
-Columns Columns::operator-(const Columns& o) const {
-  Columns c;
-  for (int i = 0; i < kComponentCount; ++i) c.m[i] = m[i] - o.m[i];
-  return c;
-}
-Columns Columns::operator*(double s) const {
-  Columns c;
-  for (int i = 0; i < kComponentCount; ++i) c.m[i] = m[i] * s;
-  return c;
-}
 
 Columns densities_at_altitude(const AtmosphereParams& params, double altitude_m) {
   Columns d;
@@ -83,20 +65,8 @@ Extinction::Extinction(const AtmosphereParams& params) {
   }
 }
 
-Rgb Extinction::optical_depth(const Columns& columns) const {
-  Rgb tau(0.0);
-  // A column can come out a hair below 0 from a LUT difference; optical depth cannot.
-  for (int i = 0; i < kComponentCount; ++i) tau += per_component[i] * std::max(columns.m[i], 0.0);
-  return tau;
-}
 
-Rgb exp_neg(const Rgb& optical_depth) {
-  Rgb t;
-  for (int c = 0; c < 3; ++c) t[c] = optical_depth[c] < 700.0 ? std::exp(-optical_depth[c]) : 0.0;
-  return t;
-}
 
-Rgb Extinction::transmittance(const Columns& columns) const { return exp_neg(optical_depth(columns)); }
 
 ScatteringPhase::ScatteringPhase(const AtmosphereParams& params, double nu) {
   for (int i = 0; i < kComponentCount; ++i) {

@@ -50,6 +50,16 @@ void add_density_kink_crossings(const AtmosphereParams& params, double r, double
   }
 }
 
+// Gauss-Legendre rules of 1..16 points, made once.
+static const GaussLegendre& gauss_legendre_rule(int n) {
+  static const std::vector<GaussLegendre> rules = [] {
+    std::vector<GaussLegendre> v;
+    for (int k = 1; k <= 16; ++k) v.emplace_back(k);
+    return v;
+  }();
+  return rules[static_cast<size_t>(std::clamp(n, 1, 16) - 1)];
+}
+
 // Edges at lowest + s * (2^k - 1) * scale, going from `lowest` towards `far` (exclusive).
 static void add_graded(double lowest, double far, double scale, std::vector<double>& edges) {
   const double span = std::abs(far - lowest);
@@ -96,7 +106,7 @@ void add_shadow_crossings(double bottom_radius, double r, double mu, double mu_s
 }
 
 void add_graded_ray_nodes(const AtmosphereParams& params, double r, double mu, double t_a, double t_b,
-                          const GaussLegendre& rule, std::vector<RayNode>& nodes) {
+                          const GaussLegendre& rule, std::vector<RayNode>& nodes, bool share_at_kinks) {
   if (!(t_b > t_a)) return;
   const double dh = density_altitude_scale(params);
   struct Piece {
@@ -134,12 +144,19 @@ void add_graded_ray_nodes(const AtmosphereParams& params, double r, double mu, d
       if (s > 0.0 && s < span) cuts.push_back(s);
     }
     std::sort(cuts.begin(), cuts.end());
+    const double u_span = std::log1p(span / ell);
     for (size_t j = 0; j + 1 < cuts.size(); ++j) {
       const double u0 = std::log1p(cuts[j] / ell), u1 = std::log1p(cuts[j + 1] / ell);
       const double half = 0.5 * (u1 - u0), mid = 0.5 * (u1 + u0);
-      for (size_t i = 0; i < rule.nodes.size(); ++i) {
-        const double u = mid + half * rule.nodes[i];
-        nodes.push_back({piece.t_low + dir * ell * std::expm1(u), rule.weights[i] * half * ell * std::exp(u)});
+      const GaussLegendre* used = &rule;
+      if (share_at_kinks && cuts.size() > 2) {
+        const int n = std::clamp(static_cast<int>(std::lround(double(rule.nodes.size()) * (u1 - u0) / u_span)), 4,
+                                 static_cast<int>(rule.nodes.size()));
+        used = &gauss_legendre_rule(n);
+      }
+      for (size_t i = 0; i < used->nodes.size(); ++i) {
+        const double u = mid + half * used->nodes[i];
+        nodes.push_back({piece.t_low + dir * ell * std::expm1(u), used->weights[i] * half * ell * std::exp(u)});
       }
     }
   }

@@ -39,8 +39,13 @@ struct GaussLegendre;
 // density kinks, and each piece is integrated outwards from its lowest point in
 // u = ln(1 + s / l) (s the distance from that point, l the distance over which the densest
 // component falls by e), so Gauss-Legendre in u samples the steep end densely.
+// share_at_kinks: the pieces between kinks share the rule's node count in proportion to their
+// length in u (at least 3 each) instead of taking the rule each. For an in-scatter integral,
+// whose integrand holds the kinked densities only inside columns (transmittances, smooth to
+// first order across the ozone layer's kinks): the cuts keep the quadrature's order, and the
+// ray costs about as many nodes as one without the layer.
 void add_graded_ray_nodes(const AtmosphereParams& params, double r, double mu, double t_a, double t_b,
-                          const GaussLegendre& rule, std::vector<RayNode>& nodes);
+                          const GaussLegendre& rule, std::vector<RayNode>& nodes, bool share_at_kinks = false);
 
 // Adds the distances in (0, d) where the ray (r, mu) crosses the sphere of radius `radius`.
 void add_sphere_crossings(double r, double mu, double d, double radius, std::vector<double>& edges);

@@ -102,7 +102,7 @@ void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hit
   thread_local std::vector<RayNode> nodes;
   nodes.clear();
   out.clear();
-  add_graded_ray_nodes(p, r, mu, 0.0, d, ray_rule(), nodes);
+  add_graded_ray_nodes(p, r, mu, 0.0, d, ray_rule(), nodes, true);
   const OpticalDepthLut& od = base.optical_depth();
   const Columns start = od.ray_start_column(r, mu, hits);
   for (const RayNode& n : nodes) {
@@ -177,7 +177,7 @@ Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, d
 }
 
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
-                                             bool ray_hits_ground) {
+                                             bool ray_hits_ground, bool share_at_kinks) {
   PhaseFreeSingle out;
   const AtmosphereParams& p = base.params();
   if (!(d > 0.0) || (!p.rayleigh && !p.mie)) return out;
@@ -198,7 +198,7 @@ PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, doubl
     const double r_m = radius_at(r, mu, tm);
     if (ray_intersects_ground(clamp_radius(r_m, R_g, p.top_radius), mu_s_at(r, mu_s, nu, tm, r_m), R_g)) continue;
     nodes.clear();
-    add_graded_ray_nodes(p, r, mu, a, b, ray_rule(), nodes);
+    add_graded_ray_nodes(p, r, mu, a, b, ray_rule(), nodes, share_at_kinks);
     for (const RayNode& n : nodes) {
       const double r_t = radius_at(r, mu, n.t);
       const double r_c = clamp_radius(r_t, R_g, p.top_radius);
@@ -241,7 +241,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
         const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
-        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground);
+        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
         Rgb lf = (single.rayleigh + single.mie) / (4.0 * kPi);  // isotropic phase (Hillaire 2020, eq. 6)
         if (dir.hits_ground) {
           const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
@@ -286,17 +286,19 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     // The ray's nodes, densities and columns back to the camera do not depend on the sun: taken
     // once per row. A texel whose ray crosses the shadow's edge is integrated piece by piece.
     std::vector<RayNode> nodes;
-    add_graded_ray_nodes(p, row.r, row.mu, 0.0, row.d, ray_rule(), nodes);
+    add_graded_ray_nodes(p, row.r, row.mu, 0.0, row.d, ray_rule(), nodes, true);
     const Columns start = od.ray_start_column(row.r, row.mu, row.hits_ground);
     std::vector<double> r_t(nodes.size());
     std::vector<Columns> to_start(nodes.size()), dens(nodes.size());
     std::vector<Rgb> sigma_s(nodes.size()), t_start(nodes.size());
+    std::vector<SunAngleTable::RadiusWeights> transfer_r(multiple.transfer ? nodes.size() : 0);
     for (size_t k = 0; k < nodes.size(); ++k) {
       r_t[k] = radius_at(row.r, row.mu, nodes[k].t);
       to_start[k] = od.column_along_from(start, row.r, row.mu, nodes[k].t, row.hits_ground);
       dens[k] = densities_at_altitude(p, r_t[k] - R_g);
       sigma_s[k] = scattering_coefficient(p, dens[k]);
       t_start[k] = base.extinction().transmittance(to_start[k]);
+      if (multiple.transfer) transfer_r[k] = multiple.transfer->radius_weights(r_t[k]);
     }
     std::vector<double> crossings;
     for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
@@ -311,7 +313,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
           if (row.r * mu_s + t * nu < 0.0) edge_inside = true;  // behind the terminator's plane
         PhaseFreeSingle single;
         if (edge_inside) {
-          single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground);
+          single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
         } else {
           Rgb sr(0.0), sm(0.0);
           for (size_t k = 0; k < nodes.size(); ++k) {
@@ -330,7 +332,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
           // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
           for (size_t k = 0; k < nodes.size(); ++k) {
             const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
-            ms += sigma_s[k] * multiple.transfer->lookup(r_t[k], mu_s_t) * t_start[k] * nodes[k].weight;
+            ms += sigma_s[k] * multiple.transfer->lookup(transfer_r[k], mu_s_t) * t_start[k] * nodes[k].weight;
           }
         } else if (multiple.table && source_multiple >= 0) {
           Rgb q[3];

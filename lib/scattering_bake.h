@@ -11,12 +11,14 @@ namespace atmolut::detail {
 
 // Phase-free single scattering of the whole segment [0, d] of the ray (r, mu), sun at mu_s, nu:
 // beta_c * integral of rho_c T(camera, p) T(p, sun) over the lit part (point sun), unit solar
-// irradiance. Transmittances come from the optical-depth LUT of `base`.
+// irradiance. Transmittances come from the optical-depth LUT of `base`. share_at_kinks: fewer
+// nodes across the ozone layer (add_graded_ray_nodes), for the bakes; the evaluation keeps the
+// full rule (the direct twilight path sets the single-scattering maximum error).
 struct PhaseFreeSingle {
   Rgb rayleigh{0.0}, mie{0.0};
 };
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
-                                             bool ray_hits_ground);
+                                             bool ray_hits_ground, bool share_at_kinks = false);
 
 // Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s) = L_2 / (1 - f_ms), with the ground's
 // first reflection in L_2, over the whole shell and every sun.

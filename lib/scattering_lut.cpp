@@ -126,17 +126,27 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
   }
 }
 
-Rgb SunAngleTable::lookup(double r, double mu_s) const {
-  const glm::dvec2 idx = sun_angle_index(bottom_radius_, top_radius_, mu_s_min_, r, mu_s, mu_s_texels_, r_texels_);
-  const AxisWeight wx = axis_weight(idx.x, 0, mu_s_texels_ - 1), wy = axis_weight(idx.y, 0, r_texels_ - 1);
-  auto at = [&](int x, int y) {
-    const float* t = &log_texels_[(size_t(y) * mu_s_texels_ + x) * 3];
-    return Rgb(t[0], t[1], t[2]);
-  };
-  const Rgb row0 = at(wx.i0, wy.i0) * (1.0 - wx.w) + at(wx.i1, wy.i0) * wx.w;
-  const Rgb row1 = at(wx.i0, wy.i1) * (1.0 - wx.w) + at(wx.i1, wy.i1) * wx.w;
-  return glm::exp(row0 * (1.0 - wy.w) + row1 * wy.w);
+SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {
+  const AxisWeight wy = axis_weight(sun_angle_r_index(bottom_radius_, top_radius_, r, r_texels_), 0, r_texels_ - 1);
+  return {wy.i0, wy.i1, static_cast<float>(wy.w)};
 }
+
+Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s) const {
+  const AxisWeight wx = axis_weight(sun_angle_mu_s_index(mu_s_min_, mu_s, mu_s_texels_), 0, mu_s_texels_ - 1);
+  const float fx = static_cast<float>(wx.w);
+  const float* a0 = &log_texels_[(size_t(wy.i0) * mu_s_texels_ + wx.i0) * 3];
+  const float* a1 = &log_texels_[(size_t(wy.i0) * mu_s_texels_ + wx.i1) * 3];
+  const float* b0 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i0) * 3];
+  const float* b1 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i1) * 3];
+  Rgb out;
+  for (int c = 0; c < 3; ++c) {
+    const float row0 = a0[c] + (a1[c] - a0[c]) * fx, row1 = b0[c] + (b1[c] - b0[c]) * fx;
+    out[c] = std::exp(row0 + (row1 - row0) * wy.w);
+  }
+  return out;
+}
+
+Rgb SunAngleTable::lookup(double r, double mu_s) const { return lookup(radius_weights(r), mu_s); }
 
 SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min,
                              int mu_s_texels, int r_texels, std::vector<float> texels)

@@ -6,34 +6,79 @@
 // Two vocabularies: (r, mu) for a ray that starts at radius r with zenith cosine mu, as the LUT
 // parametrizations use it; and world-space rays (origin, unit direction, sphere centre) for a
 // camera anywhere, including 1e11 m away from a planet whose centre is off the origin.
+#include <algorithm>
+#include <cmath>
+
 #include <glm/vec3.hpp>
 
 namespace atmolut {
 
-double clamp_cosine(double mu);
-double safe_sqrt(double x);
-// Radius clamped to [bottom_radius, top_radius].
-double clamp_radius(double r, double bottom_radius, double top_radius);
+// clamp_cosine, safe_sqrt (of max(x, 0)), clamp_radius (to [bottom_radius, top_radius]).
+// horizon_mu: zenith cosine of the horizon seen from radius r >= bottom_radius (<= 0).
+// ray_intersects_ground: whether the ray (r, mu) hits the sphere of radius bottom_radius
+//   (r >= bottom_radius). Decide this once per ray and pass it down: near the horizon a
+//   recomputation can flip.
+// distance_to_top_boundary: from (r, mu), r <= top_radius, to where the ray leaves the sphere
+//   top_radius. distance_to_bottom_boundary: from (r, mu) to the ground along a ray that hits it.
+// distance_to_nearest_boundary: to where the ray ends in the atmosphere, the ground if it hits
+//   it, else the top (r within [bottom_radius, top_radius]).
+// radius_at, mu_at, mu_s_at: radius and zenith cosines at distance d along the ray (r, mu),
+//   with the sun at mu_s and nu = view . sun (Bruneton 2017's formulas for points along a ray).
+// Inline: these run per node of every ray integral in a bake and per lookup in an evaluation.
+inline double clamp_cosine(double mu) { return std::clamp(mu, -1.0, 1.0); }
+inline double safe_sqrt(double x) { return std::sqrt(std::max(x, 0.0)); }
+inline double clamp_radius(double r, double bottom_radius, double top_radius) {
+  return std::clamp(r, bottom_radius, top_radius);
+}
 
-// Zenith cosine of the horizon seen from radius r >= bottom_radius (<= 0).
-double horizon_mu(double r, double bottom_radius);
-// Whether the ray (r, mu) hits the sphere of radius bottom_radius (r >= bottom_radius).
-// Decide this once per ray and pass it down: near the horizon a recomputation can flip.
-bool ray_intersects_ground(double r, double mu, double bottom_radius);
-// Distance from (r, mu), r <= top_radius, to where the ray leaves the sphere top_radius.
-double distance_to_top_boundary(double r, double mu, double top_radius);
-// Distance from (r, mu) to the ground sphere along a ray that hits it.
-double distance_to_bottom_boundary(double r, double mu, double bottom_radius);
-// Distance along the ray to where it ends in the atmosphere: the ground if it hits it, else the
-// top. (r within [bottom_radius, top_radius].)
-double distance_to_nearest_boundary(double r, double mu, double bottom_radius, double top_radius,
-                                    bool ray_hits_ground);
+inline double horizon_mu(double r, double bottom_radius) {
+  if (r <= bottom_radius) return 0.0;
+  return -safe_sqrt((r - bottom_radius) * (r + bottom_radius)) / r;
+}
 
-// Radius and zenith cosines at distance d along the ray (r, mu), with the sun at mu_s and
-// nu = view . sun (Bruneton 2017's formulas for points along a ray).
-double radius_at(double r, double mu, double d);
-double mu_at(double r, double mu, double d, double r_d);
-double mu_s_at(double r, double mu_s, double nu, double d, double r_d);
+// Discriminant of the ground intersection, r^2 mu^2 - (r^2 - R^2), with the difference of squares
+// factored so that it does not cancel for a ray near the horizon.
+namespace detail {
+inline double ground_discriminant(double r, double mu, double bottom_radius) {
+  return r * r * mu * mu - (r - bottom_radius) * (r + bottom_radius);
+}
+}  // namespace detail
+
+inline bool ray_intersects_ground(double r, double mu, double bottom_radius) {
+  return mu < 0.0 && detail::ground_discriminant(r, mu, bottom_radius) >= 0.0;
+}
+
+inline double distance_to_top_boundary(double r, double mu, double top_radius) {
+  const double discriminant = (top_radius - r) * (top_radius + r) + r * r * mu * mu;
+  const double root = safe_sqrt(discriminant);
+  // For mu > 0 the root -r mu + sqrt(...) cancels; use its conjugate (R^2 - r^2)/(r mu + sqrt).
+  const double d = mu > 0.0 ? (top_radius - r) * (top_radius + r) / (r * mu + root) : -r * mu + root;
+  return std::max(d, 0.0);
+}
+
+inline double distance_to_bottom_boundary(double r, double mu, double bottom_radius) {
+  const double root = safe_sqrt(detail::ground_discriminant(r, mu, bottom_radius));
+  const double denominator = -r * mu + root;  // > 0 on a ray that hits the ground
+  if (!(denominator > 0.0)) return 0.0;
+  // -r mu - sqrt(...) cancels near the horizon; (r^2 - R^2)/(-r mu + sqrt) does not.
+  return std::max((r - bottom_radius) * (r + bottom_radius) / denominator, 0.0);
+}
+
+inline double distance_to_nearest_boundary(double r, double mu, double bottom_radius, double top_radius,
+                                    bool ray_hits_ground) {
+  return ray_hits_ground ? distance_to_bottom_boundary(r, mu, bottom_radius)
+                         : distance_to_top_boundary(r, mu, top_radius);
+}
+
+inline double radius_at(double r, double mu, double d) { return safe_sqrt(d * d + 2.0 * r * mu * d + r * r); }
+
+inline double mu_at(double r, double mu, double d, double r_d) {
+  return r_d > 0.0 ? clamp_cosine((r * mu + d) / r_d) : 1.0;
+}
+
+inline double mu_s_at(double r, double mu_s, double nu, double d, double r_d) {
+  return r_d > 0.0 ? clamp_cosine((r * mu_s + d * nu) / r_d) : mu_s;
+}
 
 // World-space ray against a sphere: entry and exit distances along the ray (t_near may be < 0
 // when the origin is inside). `dir` must be unit length.

@@ -69,6 +69,9 @@ double ray_length_factor(double bottom_radius, double top_radius, double d);
 // (dense near the ground, where the Mie haze makes the light change within a kilometre; affine
 // in r was 9 % off at 2 km), affine in mu_s over [mu_s_min, 1]; blended in log space like the 4D
 // table. Returns texel-index positions (x: mu_s axis, y: r axis).
+// The two axes apart (sun_angle_index is both): texel-index positions along mu_s and along r.
+double sun_angle_mu_s_index(double mu_s_min, double mu_s, int mu_s_texels);
+double sun_angle_r_index(double bottom_radius, double top_radius, double r, int r_texels);
 glm::dvec2 sun_angle_index(double bottom_radius, double top_radius, double mu_s_min, double r, double mu_s,
                            int mu_s_texels, int r_texels);
 void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double mu_s_min, glm::dvec2 index,

@@ -1,7 +1,9 @@
 #pragma once
 // The physical model (physics.md section 1): density profiles, phase functions, column
 // densities and the optical depth and transmittance they give.
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "atmolut/params.h"
 
@@ -22,23 +24,49 @@ struct Columns {
   std::array<double, kComponentCount> m{};
   double& operator[](ComponentId id) { return m[static_cast<int>(id)]; }
   double operator[](ComponentId id) const { return m[static_cast<int>(id)]; }
-  Columns& operator+=(const Columns& o);
-  Columns operator+(const Columns& o) const;
-  Columns operator-(const Columns& o) const;
-  Columns operator*(double s) const;
+  Columns& operator+=(const Columns& o) {
+    for (int i = 0; i < kComponentCount; ++i) m[i] += o.m[i];
+    return *this;
+  }
+  Columns operator+(const Columns& o) const {
+    Columns c = *this;
+    return c += o;
+  }
+  Columns operator-(const Columns& o) const {
+    Columns c;
+    for (int i = 0; i < kComponentCount; ++i) c.m[i] = m[i] - o.m[i];
+    return c;
+  }
+  Columns operator*(double s) const {
+    Columns c;
+    for (int i = 0; i < kComponentCount; ++i) c.m[i] = m[i] * s;
+    return c;
+  }
 };
 
 // Density of every component at one altitude.
 Columns densities_at_altitude(const AtmosphereParams& params, double altitude_m);
+
+// exp(-optical depth) per channel, exactly 0 past exp's range (never NaN).
+inline Rgb exp_neg(const Rgb& optical_depth) {
+  Rgb t;
+  for (int c = 0; c < 3; ++c) t[c] = optical_depth[c] < 700.0 ? std::exp(-optical_depth[c]) : 0.0;
+  return t;
+}
 
 // Extinction coefficients per component, taken once from the parameters (0 where unmodelled).
 struct Extinction {
   std::array<Rgb, kComponentCount> per_component{};
   explicit Extinction(const AtmosphereParams& params);
   // Optical depth sum_c extinction_c * column_c.
-  Rgb optical_depth(const Columns& columns) const;
+  Rgb optical_depth(const Columns& columns) const {
+    Rgb tau(0.0);
+    // A column can come out a hair below 0 from a LUT difference; optical depth cannot.
+    for (int i = 0; i < kComponentCount; ++i) tau += per_component[i] * std::max(columns.m[i], 0.0);
+    return tau;
+  }
   // exp(-optical depth), exactly 0 past exp's range (never NaN).
-  Rgb transmittance(const Columns& columns) const;
+  Rgb transmittance(const Columns& columns) const { return exp_neg(optical_depth(columns)); }
 };
 
 // Scattering coefficient times phase per component for one scattering angle, taken once per ray;
@@ -49,7 +77,6 @@ struct ScatteringPhase {
   Rgb at(const Columns& densities) const;
 };
 
-Rgb exp_neg(const Rgb& optical_depth);
 
 // Radiance (units of solar_irradiance per steradian) and transmittance along a ray.
 struct RadianceTransmittance {

@@ -100,6 +100,13 @@ class SunAngleTable {
 
   // Bilinear lookup (in log space), clamped to the table's edges.
   Rgb lookup(double r, double mu_s) const;
+  // The same in two steps, for many lookups at one radius (the nodes of a bake's rays).
+  struct RadiusWeights {
+    int i0 = 0, i1 = 0;
+    float w = 0.0f;
+  };
+  RadiusWeights radius_weights(double r) const;
+  Rgb lookup(const RadiusWeights& at_radius, double mu_s) const;
 
  private:
   SunAngleTableKind kind_ = SunAngleTableKind::sky_irradiance;
