@@ -803,7 +803,7 @@ void estimate(const MonteCarloOptions& o, MonteCarloEstimate& out, Path&& path) 
   Accumulator total;
   std::uint64_t done = 0;
   const bool targeted = o.target_relative_error > 0.0 || max3(o.target_absolute_error) > 0.0;
-  std::uint64_t round = targeted ? std::min<std::uint64_t>(o.paths, 1024) : o.paths;
+  std::uint64_t round = targeted ? std::min<std::uint64_t>(o.paths, std::max<std::uint64_t>(o.min_paths, 1)) : o.paths;
   auto standard_error = [&](int c) {
     return total.n > 1.0 ? std::sqrt(std::max(total.m2[c], 0.0) / (total.n * (total.n - 1.0)))
                          : std::numeric_limits<double>::infinity();

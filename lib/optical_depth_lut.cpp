@@ -21,6 +21,7 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
       r_texels_(r_texels),
       channels_(std::move(channels)),
       texels_(std::move(texels)) {
+  shell_h_ = std::sqrt((top_radius_ - bottom_radius_) * (top_radius_ + bottom_radius_));
   if (mu_texels_ < 2 || r_texels_ < 2) throw Error("optical-depth LUT: each axis needs at least 2 texels");
   if (texels_.size() != size_t(mu_texels_) * r_texels_ * channels_.size())
     throw Error("optical-depth LUT: " + std::to_string(texels_.size()) + " values for " +
@@ -33,16 +34,29 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
     log_texels_[i] = texels_[i] > 0.0f ? std::log(texels_[i]) : -std::numeric_limits<float>::infinity();
 }
 
-Columns OpticalDepthLut::column_to_top(double r, double mu) const {
+OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
+  RadiusRow row;
+  row.r = clamp_radius(r, bottom_radius_, top_radius_);
+  row.rho = safe_sqrt((row.r - bottom_radius_) * (row.r + bottom_radius_));
+  const double v = transmittance_uv_from_r_mu(bottom_radius_, top_radius_, row.r, 1.0, mu_texels_, r_texels_).y;
+  // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.
+  const double y = v * r_texels_ - 0.5, fy0 = std::floor(y);
+  row.fy = static_cast<float>(y - fy0);
+  row.y0 = std::clamp(static_cast<int>(fy0), 0, r_texels_ - 1);
+  row.y1 = std::min(row.y0 + 1, r_texels_ - 1);
+  return row;
+}
+
+Columns OpticalDepthLut::column_to_top(double r, double mu) const { return column_to_top(radius_row(r), mu); }
+
+Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
   Columns out;
   if (channels_.empty()) return out;
-  const glm::dvec2 uv = transmittance_uv_from_r_mu(bottom_radius_, top_radius_, r, mu, mu_texels_, r_texels_);
-  // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.
-  const double x = uv.x * mu_texels_ - 0.5, y = uv.y * r_texels_ - 0.5;
-  const double fx0 = std::floor(x), fy0 = std::floor(y);
-  const double fx = x - fx0, fy = y - fy0;
+  const double x = transmittance_u_from_mu(top_radius_, row.r, row.rho, shell_h_, mu, mu_texels_) * mu_texels_ - 0.5;
+  const double fx0 = std::floor(x), fx = x - fx0;
   const int x0 = std::clamp(static_cast<int>(fx0), 0, mu_texels_ - 1), x1 = std::min(x0 + 1, mu_texels_ - 1);
-  const int y0 = std::clamp(static_cast<int>(fy0), 0, r_texels_ - 1), y1 = std::min(y0 + 1, r_texels_ - 1);
+  const int y0 = row.y0, y1 = row.y1;
+  const double fy = row.fy;
   const size_t nc = channels_.size();
   const size_t i00 = (size_t(y0) * mu_texels_ + x0) * nc, i01 = (size_t(y0) * mu_texels_ + x1) * nc;
   const size_t i10 = (size_t(y1) * mu_texels_ + x0) * nc, i11 = (size_t(y1) * mu_texels_ + x1) * nc;

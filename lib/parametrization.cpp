@@ -10,17 +10,21 @@ namespace atmolut {
 double texcoord_from_unit_range(double x, int texels) { return 0.5 / texels + x * (1.0 - 1.0 / texels); }
 double unit_range_from_texcoord(double u, int texels) { return (u - 0.5 / texels) / (1.0 - 1.0 / texels); }
 
+double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels) {
+  const double d = distance_to_top_boundary(r, clamp_cosine(mu), top_radius);
+  const double d_min = top_radius - r;
+  const double d_max = rho + H;
+  const double x_mu = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
+  return texcoord_from_unit_range(x_mu, mu_texels);
+}
+
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,
                                       int mu_texels, int r_texels) {
   r = clamp_radius(r, bottom_radius, top_radius);
   const double H = std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
   const double rho = safe_sqrt((r - bottom_radius) * (r + bottom_radius));
-  const double d = distance_to_top_boundary(r, clamp_cosine(mu), top_radius);
-  const double d_min = top_radius - r;
-  const double d_max = rho + H;
-  const double x_mu = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
   const double x_r = std::clamp(rho / H, 0.0, 1.0);
-  return {texcoord_from_unit_range(x_mu, mu_texels), texcoord_from_unit_range(x_r, r_texels)};
+  return {transmittance_u_from_mu(top_radius, r, rho, H, mu, mu_texels), texcoord_from_unit_range(x_r, r_texels)};
 }
 
 void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dvec2 uv, int mu_texels,

@@ -46,19 +46,25 @@ void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_
   const GaussLegendre rule(mu_per_part);
   out.clear();
   const double mu_h = upper_hemisphere_only ? 0.0 : horizon_mu(r, bottom_radius);
-  auto add_part = [&](double lo, double hi, bool hits) {
-    const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+  // Each part's nodes are placed by mu = horizon +/- span u^2 with Gauss-Legendre in u, so they
+  // crowd towards the horizon, where the light changes fastest (the twilight arch, the bright
+  // band of long horizontal paths). On the 72 earth views against the Monte Carlo this took the
+  // orders of scattering from p95 4.6 % to 3.8 %, max 8.1 % to 6.5 %, at no cost; twice the
+  // directions without it gave the same.
+  auto add_part = [&](double lo, double hi, bool hits, double horizon) {
+    const double span = hi - lo, sign = horizon == lo ? 1.0 : -1.0;
     for (size_t i = 0; i < rule.nodes.size(); ++i) {
-      const double mu = mid + half * rule.nodes[i];
+      const double u = 0.5 * (1.0 + rule.nodes[i]);
+      const double mu = horizon + sign * span * u * u, w = rule.weights[i] * span * u;
       const double sin_theta = std::sqrt(std::max(0.0, 1.0 - mu * mu));
       for (int k = 0; k < phi_count; ++k) {
         const double phi = (k + 0.5) * 2.0 * kPi / phi_count;
-        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), rule.weights[i] * half * 2.0 * kPi / phi_count, hits});
+        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), w * 2.0 * kPi / phi_count, hits});
       }
     }
   };
-  if (!upper_hemisphere_only) add_part(-1.0, mu_h, true);
-  add_part(upper_hemisphere_only ? 0.0 : mu_h, 1.0, false);
+  if (!upper_hemisphere_only) add_part(-1.0, mu_h, true, mu_h);
+  add_part(upper_hemisphere_only ? 0.0 : mu_h, 1.0, false, upper_hemisphere_only ? 0.0 : mu_h);
 }
 
 double sun_nu(double mu, double sin_theta, double cos_phi, double mu_s) {
@@ -270,7 +276,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
 ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
                               const MultipleSource& multiple, const BakeOptions& options, const char* stage) {
   const AtmosphereParams& p = base.params();
-  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  const double R_g = p.bottom_radius;
   std::vector<ScatteringQuantity> quantities;
   if (p.rayleigh) quantities.push_back(ScatteringQuantity::rayleigh);
   if (p.mie) quantities.push_back(ScatteringQuantity::mie);
@@ -292,6 +298,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     std::vector<Columns> to_start(nodes.size()), dens(nodes.size());
     std::vector<Rgb> sigma_s(nodes.size()), t_start(nodes.size());
     std::vector<SunAngleTable::RadiusWeights> transfer_r(multiple.transfer ? nodes.size() : 0);
+    std::vector<OpticalDepthLut::RadiusRow> od_rows(nodes.size());
     for (size_t k = 0; k < nodes.size(); ++k) {
       r_t[k] = radius_at(row.r, row.mu, nodes[k].t);
       to_start[k] = od.column_along_from(start, row.r, row.mu, nodes[k].t, row.hits_ground);
@@ -299,6 +306,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       sigma_s[k] = scattering_coefficient(p, dens[k]);
       t_start[k] = base.extinction().transmittance(to_start[k]);
       if (multiple.transfer) transfer_r[k] = multiple.transfer->radius_weights(r_t[k]);
+      od_rows[k] = od.radius_row(r_t[k]);
     }
     std::vector<double> crossings;
     for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
@@ -317,10 +325,9 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         } else {
           Rgb sr(0.0), sm(0.0);
           for (size_t k = 0; k < nodes.size(); ++k) {
-            const double r_c = clamp_radius(r_t[k], R_g, R_t);
             const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
-            if (ray_intersects_ground(r_c, mu_s_t, R_g)) continue;
-            const Rgb t = base.extinction().transmittance(od.column_to_top(r_c, mu_s_t) + to_start[k]) * nodes[k].weight;
+            if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
+            const Rgb t = base.extinction().transmittance(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]) * nodes[k].weight;
             sr += t * dens[k][ComponentId::rayleigh];
             sm += t * dens[k][ComponentId::mie];
           }
@@ -389,9 +396,21 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   std::vector<Rgb> e_prev2(kGroundMuS), e_prev1;
   for (int j = 0; j < kGroundMuS; ++j)
     e_prev2[j] = base.transmittance_to_point_sun(R_g, ground_mu_s(j)) * std::max(ground_mu_s(j), 0.0);
-  e_prev1 = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) {
-    return table_radiance(p, single, R_g, mu, mu_s, nu, false);
-  });
+  // Order 1 as the orders above read it: the table, except in the twilight band, where a 4D
+  // table cannot follow the light (radiance_along integrates it directly there too): the
+  // earth views' p95 against the Monte Carlo 3.8 % -> 3.5 %, max 6.5 % -> 5.7 %.
+  auto single_light = [&](double r, double mu, double mu_s, double nu, bool hits) {
+    const double d = distance_to_nearest_boundary(r, mu, R_g, R_t, hits);
+    if (near_shadow(p, r, mu, mu_s, nu, d)) {
+      const PhaseFreeSingle s = phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
+      Rgb l(0.0);
+      if (p.rayleigh) l += s.rayleigh * rayleigh_phase(nu);
+      if (p.mie) l += s.mie * component_phase(*p.mie, nu);
+      return l;
+    }
+    return table_radiance(p, single, r, mu, mu_s, nu, hits);
+  };
+  e_prev1 = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) { return single_light(R_g, mu, mu_s, nu, false); });
 
   // Radiance of order 1 per texel, for the stopping rule.
   Rgb total(0.0);
@@ -413,7 +432,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
       Rgb l(0.0);
       if (n == 2) {
-        l = table_radiance(p, single, r, dir.mu, mu_s, nu, dir.hits_ground);
+        l = single_light(r, dir.mu, mu_s, nu, dir.hits_ground);
       } else {
         Rgb q[1];
         previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);

@@ -481,12 +481,16 @@ TEST(MonteCarlo, TargetRelativeErrorStopsEarly) {
   MonteCarloOptions o = mc_options(1 << 22, 1);
   o.target_relative_error = 0.01;
   const MonteCarloEstimate e = monte_carlo_radiance(p, ray_at(p, 0.0, 60.0, 30.0, 90.0), o);
-  EXPECT_GE(e.paths, 1024u);
+  EXPECT_GE(e.paths, o.min_paths);
   EXPECT_LT(e.paths, o.paths);
   for (int c = 0; c < 3; ++c) EXPECT_LE(e.standard_error[c], 0.01 * e.radiance[c]);
+  // A target met at once still traces min_paths.
+  o.target_relative_error = 0.5;
+  EXPECT_EQ(monte_carlo_radiance(p, ray_at(p, 0.0, 60.0, 30.0, 90.0), o).paths, o.min_paths);
   // An absolute target alone: standard errors below 2e-4 (radiance here 0.012-0.08).
   o.target_relative_error = 0.0;
   o.target_absolute_error = Rgb(2e-4);
+  o.min_paths = 1024;
   const MonteCarloEstimate f = monte_carlo_radiance(p, ray_at(p, 0.0, 60.0, 30.0, 90.0), o);
   EXPECT_LT(f.paths, o.paths);
   for (int c = 0; c < 3; ++c) EXPECT_LE(f.standard_error[c], 2e-4);

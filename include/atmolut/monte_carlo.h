@@ -30,7 +30,7 @@ struct MonteCarloOptions {
                                   // only; n: orders 1..n. A ground reflection counts as an event (Bruneton's orders).
   int threads = 1;                // 0 = all cores
   // > 0: stop early, once the standard error of every channel is at most this fraction of its
-  // mean (checked after 1024 paths, then after rounds sized from the errors so far, each adding a
+  // mean (checked after min_paths, then after rounds sized from the errors so far, each adding a
   // quarter to all of the paths done; `paths` is the most traced).
   // (A channel that got no light at all meets it.) 0: trace exactly `paths`.
   double target_relative_error = 0.0;
@@ -38,6 +38,12 @@ struct MonteCarloOptions {
   // (units of the radiance), e.g. 1e-3 of a typical radiance, so that a nearly dark channel
   // (deep twilight) does not run to `paths`. Alone (relative target 0) it is the only criterion.
   Rgb target_absolute_error{0.0};
+  // The targets are first checked after this many paths (at most `paths`). Where rare paths
+  // carry the light (deep twilight: few reach the sunlit air) the standard error of a few
+  // thousand paths is itself too small and low, and stopping on it biased the mean low: 3x at
+  // the zenith 10 km up with the sun 6 degrees down (1024 paths then; 1e6 paths agree with a
+  // direct quadrature of order 2).
+  std::uint64_t min_paths = 16384;
 };
 
 struct MonteCarloEstimate {

@@ -30,6 +30,15 @@ class OpticalDepthLut {
   // convention (centres at (i + 0.5) / n, clamp to edge), blended bilinearly in log(column)
   // (linearly where a corner is 0); a mu below the horizon is taken at the horizon.
   Columns column_to_top(double r, double mu) const;
+  // The same in two steps, for many lookups at one radius (the nodes of a bake's rays): the
+  // radius part once, then any number of mu.
+  struct RadiusRow {
+    double r = 0.0, rho = 0.0;
+    int y0 = 0, y1 = 0;
+    float fy = 0.0f;
+  };
+  RadiusRow radius_row(double r) const;
+  Columns column_to_top(const RadiusRow& row, double mu) const;
   // Column densities over the first d metres of the ray (r, mu). A ray that hits the ground is
   // looked up in reverse, from each end upwards, so both lookups are rays that reach the top.
   Columns column_along(double r, double mu, double d, bool ray_hits_ground) const;
@@ -39,7 +48,7 @@ class OpticalDepthLut {
   Columns column_along_from(const Columns& start_column, double r, double mu, double d, bool ray_hits_ground) const;
 
  private:
-  double bottom_radius_ = 0.0, top_radius_ = 0.0;
+  double bottom_radius_ = 0.0, top_radius_ = 0.0, shell_h_ = 0.0;
   int mu_texels_ = 0, r_texels_ = 0;
   std::vector<ComponentId> channels_;
   std::vector<float> texels_;

@@ -15,6 +15,8 @@ double unit_range_from_texcoord(double u, int texels);
 // (Bruneton 2017): x_r = rho / H with rho = sqrt(r^2 - R_g^2), H = sqrt(R_t^2 - R_g^2);
 // x_mu = (d - d_min) / (d_max - d_min) with d the distance to the top, d_min = R_t - r,
 // d_max = rho + H. Returns (u, v) = (mu axis, r axis) texture coordinates.
+// The mu coordinate alone, given r's rho = sqrt(r^2 - R_g^2) and H (many lookups at one radius).
+double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels);
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,
                                       int mu_texels, int r_texels);
 // The inverse: the (r, mu) at texture coordinates (u, v).
