@@ -38,7 +38,7 @@ OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
   RadiusRow row;
   row.r = clamp_radius(r, bottom_radius_, top_radius_);
   row.rho = safe_sqrt((row.r - bottom_radius_) * (row.r + bottom_radius_));
-  const double v = transmittance_uv_from_r_mu(bottom_radius_, top_radius_, row.r, 1.0, mu_texels_, r_texels_).y;
+  const double v = transmittance_v_from_rho(row.rho, shell_h_, r_texels_);
   // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.
   const double y = v * r_texels_ - 0.5, fy0 = std::floor(y);
   row.fy = static_cast<float>(y - fy0);

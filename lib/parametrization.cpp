@@ -23,8 +23,11 @@ glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, d
   r = clamp_radius(r, bottom_radius, top_radius);
   const double H = std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
   const double rho = safe_sqrt((r - bottom_radius) * (r + bottom_radius));
-  const double x_r = std::clamp(rho / H, 0.0, 1.0);
-  return {transmittance_u_from_mu(top_radius, r, rho, H, mu, mu_texels), texcoord_from_unit_range(x_r, r_texels)};
+  return {transmittance_u_from_mu(top_radius, r, rho, H, mu, mu_texels), transmittance_v_from_rho(rho, H, r_texels)};
+}
+
+double transmittance_v_from_rho(double rho, double H, int r_texels) {
+  return texcoord_from_unit_range(std::clamp(rho / H, 0.0, 1.0), r_texels);
 }
 
 void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dvec2 uv, int mu_texels,
@@ -120,27 +123,26 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
   return d == 0.0 ? 1.0 : clamp_cosine((H * H - rho * rho - d * d) / (2.0 * r * d));
 }
 
-namespace {
 // a(mu_s) of Bruneton's mu_s mapping.
-double mu_s_a(double bottom_radius, double top_radius, double mu_s) {
+double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s) {
   const double H = shell_h(bottom_radius, top_radius);
   const double d_min = top_radius - bottom_radius;
   const double d = distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius);
   return (d - d_min) / (H - d_min);
 }
-}  // namespace
+
+double scattering_x_mu_s_from_a(double a, double A) { return std::clamp(std::max(1.0 - a / A, 0.0) / (1.0 + a), 0.0, 1.0); }
 
 double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s) {
-  const double a = mu_s_a(bottom_radius, top_radius, mu_s);
-  const double A = mu_s_a(bottom_radius, top_radius, mu_s_min);
-  return std::clamp(std::max(1.0 - a / A, 0.0) / (1.0 + a), 0.0, 1.0);
+  return scattering_x_mu_s_from_a(scattering_mu_s_a(bottom_radius, top_radius, mu_s),
+                                  scattering_mu_s_a(bottom_radius, top_radius, mu_s_min));
 }
 
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x) {
   x = std::clamp(x, 0.0, 1.0);
   const double H = shell_h(bottom_radius, top_radius);
   const double d_min = top_radius - bottom_radius;
-  const double A = mu_s_a(bottom_radius, top_radius, mu_s_min);
+  const double A = scattering_mu_s_a(bottom_radius, top_radius, mu_s_min);
   const double a = (A - x * A) / (1.0 + x * A);
   const double d = d_min + std::min(a, A) * (H - d_min);
   // R_t^2 = R_g^2 + d^2 + 2 R_g d mu_s.

@@ -54,6 +54,7 @@ ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std
   if (texels_.size() != expected)
     throw Error("scattering LUT: " + std::to_string(texels_.size()) + " values, expected " + std::to_string(expected));
   log_texels_ = floored_logs(texels_, quantities_.size() * 3);
+  mu_s_a_min_ = scattering_mu_s_a(domain_.bottom_radius, domain_.top_radius, domain_.mu_s_min);
 }
 
 int ScatteringLut::quantity_index(ScatteringQuantity q) const {
@@ -91,7 +92,7 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
   const double mu_index = scattering_mu_index(R_g, R_t, r, mu, ray_hits_ground, sizes_.mu);
   const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
   const AxisWeight ws =
-      axis_weight(scattering_x_mu_s(R_g, R_t, domain_.mu_s_min, mu_s) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
+      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
   const AxisWeight wn = axis_weight(scattering_x_nu(mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
   const int w = width();
   for (int a = 0; a < 2; ++a) {

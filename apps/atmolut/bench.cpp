@@ -184,6 +184,47 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
   std::snprintf(line, sizeof line, "| reference | adaptive, rel_tol 1e-10 | %.0f | 0 | 0 | 0 | 0 | 0 | 0 | 0 |\n",
                 median(ref_times) * 1e9);
   report << line;
+  {
+    // A sky pass as an engine runs it: one camera, neighbouring pixels in scanline order, so the
+    // lookups share cache lines (the random rays above miss the cache on most of the 16 texels).
+    // A 64 x 64 grid over the upper hemisphere (zenith angle by row, azimuth by column) from 1 m
+    // up, the sun 45 degrees from the zenith; the table answers every ray.
+    std::vector<AirSegment> sky;
+    for (int row_i = 0; row_i < 64; ++row_i)
+      for (int col = 0; col < 64; ++col) {
+        const double zenith = (row_i + 0.5) / 64.0 * 0.5 * std::numbers::pi;
+        const double azimuth = (col + 0.5) / 64.0 * 2.0 * std::numbers::pi;
+        sky.push_back(clip_to_atmosphere(view_ray_from_angles(params.bottom_radius, 1.0, zenith, std::numbers::pi / 4.0, azimuth, -1.0),
+                                         glm::dvec3(0.0), params.bottom_radius, params.top_radius));
+      }
+    std::vector<RadianceTransmittance> sky_ref(sky.size());
+    std::vector<Rgb> sky_ref_radiance;
+    for (size_t i = 0; i < sky.size(); ++i) {
+      sky_ref[i] = reference_single_scattering(params, sky[i]);
+      sky_ref_radiance.push_back(sky_ref[i].radiance);
+    }
+    const Rgb sky_p90 = radiance_p90(sky_ref_radiance);
+    report << "\n## Sky pass: " << sky.size() << " neighbouring pixels of one camera (1 m up, sun 45 deg from the zenith), one thread, median of "
+           << std::max(o.repeats, 3) << "\n\n| method | samples | ns / ray | radiance p50 | p99 | max | non-finite |\n|---|---|---|---|---|---|---|\n";
+    auto sky_row = [&](const std::string& name, const std::string& samples,
+                       const std::function<RadianceTransmittance(const AirSegment&)>& method) {
+      std::vector<RadianceTransmittance> results(sky.size());
+      std::vector<double> times;
+      for (int k = 0; k < std::max(o.repeats, 3); ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (size_t i = 0; i < sky.size(); ++i) results[i] = method(sky[i]);
+        times.push_back(seconds_since(t0) / static_cast<double>(sky.size()));
+      }
+      std::vector<double> errors;
+      for (size_t i = 0; i < sky.size(); ++i) errors.push_back(radiance_error(results[i].radiance, sky_ref[i].radiance, sky_p90));
+      const ErrorSummary e = summarize_errors(errors);
+      std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2e | %.2e | %.2e | %zu |\n", name.c_str(), samples.c_str(),
+                    median(times) * 1e9, e.p50, e.p99, e.max, e.non_finite);
+      report << line;
+    };
+    sky_row("lut", "16 texels + transmittance", [&](const AirSegment& s) { return luts.radiance_along(s); });
+    sky_row("seed", "30/20", [&](const AirSegment& s) { return seed_single_scattering(params, s, {30, 20}); });
+  }
   std::snprintf(line, sizeof line,
                 "\nOptical-depth LUT (%d x %d, log-bilinear) transmittance error on %zu test rays: p50 %.2e, "
                 "p99 %.2e, max %.2e, non-finite %zu.\n",

@@ -15,8 +15,9 @@ double unit_range_from_texcoord(double u, int texels);
 // (Bruneton 2017): x_r = rho / H with rho = sqrt(r^2 - R_g^2), H = sqrt(R_t^2 - R_g^2);
 // x_mu = (d - d_min) / (d_max - d_min) with d the distance to the top, d_min = R_t - r,
 // d_max = rho + H. Returns (u, v) = (mu axis, r axis) texture coordinates.
-// The mu coordinate alone, given r's rho = sqrt(r^2 - R_g^2) and H (many lookups at one radius).
+// The two coordinates apart, given r's rho = sqrt(r^2 - R_g^2) and H (many lookups at one radius).
 double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels);
+double transmittance_v_from_rho(double rho, double H, int r_texels);
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,
                                       int mu_texels, int r_texels);
 // The inverse: the (r, mu) at texture coordinates (u, v).
@@ -54,6 +55,10 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 //    towards the sun, a = (d - d_min) / (H - d_min), A the same for mu_s_min,
 //    x = max(1 - a / A, 0) / (1 + a).
 double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s);
+// The same from a = scattering_mu_s_a(mu_s) and A = scattering_mu_s_a(mu_s_min), for a table that
+// keeps A.
+double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s);
+double scattering_x_mu_s_from_a(double a, double A);
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x_mu_s);
 // nu, as the view's azimuth about the zenith relative to the sun: x = (1 - cos phi) / 2 with
 //    nu = mu mu_s + sqrt((1 - mu^2)(1 - mu_s^2)) cos phi, so every slice lies inside the range of

@@ -71,6 +71,7 @@ class ScatteringLut {
   std::vector<float> texels_;
   std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
   bool normalized_ = true;
+  double mu_s_a_min_ = 1.0;  // scattering_mu_s_a(mu_s_min), kept: a lookup would take two square roots for it
 };
 
 // What a 2D table over (r, mu_s) holds.
