@@ -17,6 +17,8 @@
 #include <atmolut/monte_carlo.h>
 #include <atmolut/reference.h>
 
+#include "../lib/quadrature.h"
+
 using namespace atmolut;
 
 namespace {
@@ -164,35 +166,20 @@ static const LutSet& plane_parallel_luts() {
 // Energy is conserved exactly there: the flux leaving through the top plus the sky's flux on
 // the ground equals the scattered flux E (1 - T). Both fluxes from the LUT's radiance (all
 // orders) by a 48-node Gauss-Legendre rule in mu (the radiance is azimuth-symmetric). Exact,
-// no Monte Carlo: it tests the orders of scattering as a whole. Measured residuals +0.22 %,
-// +0.25 %, +0.21 % of the scattered flux (R, G, B) at these sizes (-0.1 % at the default 256 x
+// no Monte Carlo: it tests the orders of scattering as a whole. Measured residuals +0.23 %,
+// +0.21 %, +0.20 % of the scattered flux (R, G, B) at these sizes (-0.1 % at the default 256 x
 // 64); before the ground half of the mu axis got its sqrt mapping the LUT lost 2.9 %, 3.9 % and
 // 5.9 % (16 % of the multiple scattering that goes up: the nadir cone was one texel).
 TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere) {
   const LutSet& luts = plane_parallel_luts();
   const AtmosphereParams& p = luts.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius;
-  std::vector<double> x(48), w(48);
-  {
-    // Gauss-Legendre on [0, 1] (Newton on P_48).
-    const int n = 48;
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-      for (int it = 0; it < 100; ++it) {
-        double p1 = 1.0, p2 = 0.0;
-        for (int j = 0; j < n; ++j) {
-          const double p3 = p2;
-          p2 = p1;
-          p1 = ((2.0 * j + 1.0) * z * p2 - j * p3) / (j + 1.0);
-        }
-        dp = n * (z * p1 - p2) / (z * z - 1.0);
-        const double z1 = z;
-        z = z1 - p1 / dp;
-        if (std::abs(z - z1) < 1e-15) break;
-      }
-      x[i] = 0.5 * (1.0 - z);
-      w[i] = 1.0 / ((1.0 - z * z) * dp * dp);
-    }
+  // Gauss-Legendre on [0, 1].
+  const detail::GaussLegendre rule(48);
+  std::vector<double> x, w;
+  for (size_t i = 0; i < rule.nodes.size(); ++i) {
+    x.push_back(0.5 * (1.0 + rule.nodes[i]));
+    w.push_back(0.5 * rule.weights[i]);
   }
   Rgb up(0.0), down(0.0);
   for (size_t i = 0; i < x.size(); ++i) {
@@ -249,3 +236,88 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
     EXPECT_NEAR(direct[c] / e, t[c], 1e-3 * t[c]);
   }
 }
+
+#ifdef ATMOLUT_LONG_TESTS
+// Order 2 alone (albedo 0) against an independent direct quadrature: the converged
+// single-scattering reference integrated over the sphere of directions at every node of the
+// view ray (16 + 16 Gauss-Legendre zenith nodes split at the horizon, 32 azimuths, 16 ray
+// nodes), and against the Monte Carlo limited to two events. Measured (R, G, B):
+//   ground, view 75 deg, sun 30 deg, az 180: Monte Carlo within 0.4 % of the quadrature, LUT
+//     2.8 %, 2.7 %, 2.1 % low;
+//   ground, view 87 deg, sun 80 deg, facing the sun: Monte Carlo within 1 %, LUT 10.5 %, 4.6 %,
+//     2.1 % low (the Mie forward peak between the density's directions);
+//   10 km, view 5 deg, sun 96 deg (twilight; the quadrature converges slowly there, 24 + 24 x 48
+//     x 24 moves it up to 3 %): Monte Carlo within 1.3 standard errors (4-6 % each), LUT -3.7 %,
+//     -4.5 %, +6.0 %.
+TEST(LongMultipleScattering, OrderTwoAgainstDirectQuadrature) {
+  AtmosphereParams p = preset("earth");
+  p.ground_albedo = Rgb(0.0);
+  AtmosphereParams q = p;
+  q.scene.multiple_scattering = MultipleScattering::exact;
+  q.scene.orders = 2;
+  const LutSet luts = bake(q);
+  const double R_g = p.bottom_radius, R_t = p.top_radius, deg = std::numbers::pi / 180.0;
+  struct Case {
+    double altitude_m, view_deg, sun_deg, azimuth_deg, lut_tolerance, monte_carlo_tolerance;
+  };
+  for (const Case& c : {Case{0.0, 75.0, 30.0, 180.0, 0.04, 0.02}, Case{0.0, 87.0, 80.0, 0.0, 0.12, 0.03},
+                        Case{1e4, 5.0, 96.0, 0.0, 0.08, 0.08}}) {
+    const ViewRay ray = view_ray_from_angles(R_g, c.altitude_m, c.view_deg * deg, c.sun_deg * deg, c.azimuth_deg * deg, -1.0);
+    const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), R_g, R_t);
+    const detail::GaussLegendre along(16), zenith(16);
+    const int azimuths = 32;
+    Rgb quadrature(0.0);
+    for (size_t it = 0; it < along.nodes.size(); ++it) {
+      const double t = 0.5 * seg.length * (1.0 + along.nodes[it]), wt = 0.5 * seg.length * along.weights[it];
+      const double r = radius_at(seg.r, seg.mu, t), mu_v = mu_at(seg.r, seg.mu, t, r);
+      const double mu_s = mu_s_at(seg.r, seg.mu_s, seg.nu, t, r);
+      const double sin_v = std::sqrt(std::max(0.0, 1.0 - mu_v * mu_v)), sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
+      const double phi_v = std::acos(sin_v * sin_s > 1e-12 ? std::clamp((seg.nu - mu_v * mu_s) / (sin_v * sin_s), -1.0, 1.0) : 1.0);
+      const Columns dens = densities_at_altitude(p, r - R_g);
+      const Rgb sigma_r = p.rayleigh->scattering * dens[ComponentId::rayleigh];
+      const Rgb sigma_m = p.mie->scattering * dens[ComponentId::mie];
+      const double mu_h = horizon_mu(r, R_g);
+      Rgb j(0.0);  // scattering density towards the camera, per unit solar irradiance
+      for (int part = 0; part < 2; ++part) {
+        const double lo = part ? mu_h : -1.0, hi = part ? 1.0 : mu_h;
+        for (size_t im = 0; im < zenith.nodes.size(); ++im) {
+          const double mu = 0.5 * (lo + hi) + 0.5 * (hi - lo) * zenith.nodes[im], w_mu = 0.5 * (hi - lo) * zenith.weights[im];
+          const double sin_mu = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+          for (int ip = 0; ip < azimuths; ++ip) {
+            const double phi = (ip + 0.5) * 2.0 * std::numbers::pi / azimuths;
+            AirSegment in;  // looking along the direction the light arrives from
+            in.in_air = true;
+            in.r = r;
+            in.mu = mu;
+            in.mu_s = mu_s;
+            in.nu = clamp_cosine(mu * mu_s + sin_mu * sin_s * std::cos(phi));
+            in.ray_hits_ground = part == 0;
+            in.length = distance_to_nearest_boundary(r, mu, R_g, R_t, in.ray_hits_ground);
+            const Rgb l1 = reference_single_scattering(p, in).radiance / p.solar_irradiance;
+            const double cos_angle = clamp_cosine(mu * mu_v + sin_mu * sin_v * std::cos(phi - phi_v));
+            j += l1 * (sigma_r * rayleigh_phase(cos_angle) + sigma_m * component_phase(*p.mie, cos_angle)) *
+                 (w_mu * 2.0 * std::numbers::pi / azimuths);
+          }
+        }
+      }
+      quadrature += reference_transmittance(p, seg.r, seg.mu, t) * j * wt;
+    }
+    const Rgb lut = (luts.sky(ray).radiance - luts.sky(ray, glm::dvec3(0.0), false).radiance) / p.solar_irradiance;
+    MonteCarloOptions o;
+    o.paths = std::uint64_t(1) << 20;
+    o.max_scattering_events = 2;
+    o.threads = 0;
+    const MonteCarloEstimate mc = monte_carlo_radiance(p, ray, o);
+    const Rgb single = reference_single_scattering(p, ray).radiance;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double e = p.solar_irradiance[ch];
+      const double mc2 = (mc.radiance[ch] - single[ch]) / e, se = mc.standard_error[ch] / e;
+      std::printf("order 2, %g m, view %g, sun %g, az %g, channel %d: quadrature %.4e lut %.4e (%+.1f %%) mc %.4e +- %.1e\n",
+                  c.altitude_m, c.view_deg, c.sun_deg, c.azimuth_deg, ch, quadrature[ch], lut[ch],
+                  100.0 * (lut[ch] / quadrature[ch] - 1.0), mc2, se);
+      EXPECT_NEAR(lut[ch], quadrature[ch], c.lut_tolerance * quadrature[ch]);
+      EXPECT_NEAR(mc2, quadrature[ch], 3.0 * se + c.monte_carlo_tolerance * quadrature[ch]);
+    }
+  }
+}
+#endif
