@@ -10,6 +10,7 @@
 #include <atmolut/methods.h>
 
 #include "hard_cases.h"
+#include "test_scenes.h"
 
 using namespace atmolut;
 
@@ -111,34 +112,7 @@ TEST(Methods, HardCasesStayFiniteEverywhere) {
 TEST(Methods, ExtremeAtmospheresStayFinite) {
   // Mie g of 0 and 0.999, an optical depth of 1e4, a scale height of 1 m and one larger than
   // the shell, a 1 m thick atmosphere, planets of 8 m and 1e9 m.
-  std::vector<AtmosphereParams> atmospheres;
-  for (double g : {0.0, 0.999}) {
-    AtmosphereParams p = preset("earth");
-    p.mie->g = g;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.rayleigh->scattering = Rgb(1e4 / 8000.0);
-    atmospheres.push_back(p);
-  }
-  for (double H : {1.0, 1e6}) {
-    AtmosphereParams p = preset("earth");
-    p.rayleigh->density.scale_height = H;
-    p.mie->density.scale_height = H;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.top_radius = p.bottom_radius + 1.0;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.bottom_radius = 1e9;
-    p.top_radius = 1e9 + 6e4;
-    atmospheres.push_back(p);
-  }
+  std::vector<AtmosphereParams> atmospheres = test::extreme_atmospheres();
   atmospheres.push_back(preset("seed"));
   for (AtmosphereParams& p : atmospheres) {
     p.luts.transmittance_mu = 64;

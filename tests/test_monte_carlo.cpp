@@ -21,6 +21,7 @@
 
 #include "../lib/quadrature.h"
 #include "hard_cases.h"
+#include "test_scenes.h"
 
 using namespace atmolut;
 
@@ -68,30 +69,9 @@ Sum hemisphere_flux(int n, F&& radiance) {
   return s;
 }
 
-// The same with a deterministic radiance (the single-scattering reference), to measure the
-// quadrature error of an n-point rule on an integrand of the same shape.
-template <class F>
-Rgb hemisphere_flux_single(int n, F&& radiance) {
-  const detail::GaussLegendre rule(n);
-  Rgb s(0.0);
-  for (int i = 0; i < n; ++i) {
-    const double mu = 0.5 * (rule.nodes[i] + 1.0);
-    s += 2.0 * kPi * 0.5 * rule.weights[i] * mu * radiance(mu);
-  }
-  return s;
-}
-
-// Earth's coefficients on a planet of radius 1e9 m (plane-parallel in effect), sun at the
-// zenith, nothing absorbs (no ozone, Mie extinction = scattering), black ground.
-AtmosphereParams conservative_plane_parallel() {
-  AtmosphereParams p = preset("earth");
-  p.bottom_radius = 1e9;
-  p.top_radius = 1e9 + 6e4;
-  p.ozone.reset();
-  p.mie->absorption = Rgb(0.0);
-  p.ground_albedo = Rgb(0.0);
-  return p;
-}
+// The same with a deterministic radiance (the single-scattering reference, to measure the
+// quadrature error of an n-point rule on an integrand of the same shape) is
+// test::hemisphere_flux_of, and the energy scene test::conservative_plane_parallel (test_scenes.h).
 
 // A thin uniform slab (1 km over a 1e9 m planet) of an isotropic scatterer (Henyey-Greenstein,
 // g = 0), optical depth 0.01, nothing absorbs, black ground.
@@ -186,7 +166,7 @@ Deviation check_single_scattering_limit(std::uint64_t paths, double k, double ma
 // within k combined standard errors plus 2x the quadrature error of the n-node rule, measured on
 // the single-scattered part (against 64 nodes).
 void check_energy_conservation(int n, std::uint64_t paths, double k) {
-  const AtmosphereParams p = conservative_plane_parallel();
+  const AtmosphereParams p = test::conservative_plane_parallel();
   const Rgb E = p.solar_irradiance;
   const Sum up = hemisphere_flux(n, [&](double mu, int i) {
     return monte_carlo_radiance(p, ray_at(p, p.thickness(), std::acos(-mu) / kDeg, 0.0, 0.0), mc_options(paths, 1000 + i));
@@ -196,12 +176,12 @@ void check_energy_conservation(int n, std::uint64_t paths, double k) {
   });
   const Rgb direct = E * reference_transmittance_to_point_sun(p, p.bottom_radius, 1.0);
   auto single_up = [&](int nodes) {
-    return hemisphere_flux_single(nodes, [&](double mu) {
+    return test::hemisphere_flux_of(nodes, [&](double mu) {
       return reference_single_scattering(p, ray_at(p, p.thickness(), std::acos(-mu) / kDeg, 0.0, 0.0)).radiance;
     });
   };
   auto single_down = [&](int nodes) {
-    return hemisphere_flux_single(nodes, [&](double mu) {
+    return test::hemisphere_flux_of(nodes, [&](double mu) {
       return reference_single_scattering(p, ray_at(p, 0.0, std::acos(mu) / kDeg, 0.0, 0.0)).radiance;
     });
   };
@@ -228,7 +208,7 @@ void check_sky_irradiance_symmetric(int n, std::uint64_t radiance_paths, std::ui
     return monte_carlo_radiance(p, ray_at(p, 0.0, std::acos(mu) / kDeg, 0.0, 0.0), mc_options(radiance_paths, 300 + i));
   });
   auto single = [&](int nodes) {
-    return hemisphere_flux_single(
+    return test::hemisphere_flux_of(
         nodes, [&](double mu) { return reference_single_scattering(p, ray_at(p, 0.0, std::acos(mu) / kDeg, 0.0, 0.0)).radiance; });
   };
   const Rgb quadrature_error = glm::abs(single(n) - single(64));
@@ -388,33 +368,7 @@ TEST(MonteCarlo, OrdersAddUp) {
 
 TEST(MonteCarlo, HardCasesStayFiniteAndNonNegative) {
   std::vector<AtmosphereParams> atmospheres = {preset("earth"), preset("mars"), preset("seed")};
-  for (double g : {0.0, 0.999}) {
-    AtmosphereParams p = preset("earth");
-    p.mie->g = g;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.rayleigh->scattering = Rgb(1e4 / 8000.0);  // vertical optical depth 1e4
-    atmospheres.push_back(p);
-  }
-  for (double H : {1.0, 1e6}) {
-    AtmosphereParams p = preset("earth");
-    p.rayleigh->density.scale_height = H;
-    p.mie->density.scale_height = H;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.top_radius = p.bottom_radius + 1.0;
-    atmospheres.push_back(p);
-  }
-  {
-    AtmosphereParams p = preset("earth");
-    p.bottom_radius = 1e9;
-    p.top_radius = 1e9 + 6e4;
-    atmospheres.push_back(p);
-  }
+  for (const AtmosphereParams& p : test::extreme_atmospheres()) atmospheres.push_back(p);
   {
     AtmosphereParams p = preset("earth");  // a vacuum: valid, radiance 0
     p.rayleigh.reset();

@@ -18,6 +18,7 @@
 #include <atmolut/reference.h>
 
 #include "../lib/quadrature.h"
+#include "test_scenes.h"
 
 using namespace atmolut;
 
@@ -148,12 +149,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // effect), sun at the zenith, no absorption, black ground, exact multiple scattering.
 static const LutSet& plane_parallel_luts() {
   static const LutSet luts = [] {
-    AtmosphereParams p = preset("earth");
-    p.bottom_radius = 1e9;
-    p.top_radius = 1e9 + 6e4;
-    p.ozone.reset();
-    p.mie->absorption = Rgb(0.0);
-    p.ground_albedo = Rgb(0.0);
+    AtmosphereParams p = test::conservative_plane_parallel();
     p.scene.multiple_scattering = MultipleScattering::exact;
     p.scene.orders = 0;
     p.luts.scattering_mu = 128;
@@ -174,16 +170,7 @@ TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere)
   const LutSet& luts = plane_parallel_luts();
   const AtmosphereParams& p = luts.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius;
-  // Gauss-Legendre on [0, 1].
-  const detail::GaussLegendre rule(48);
-  std::vector<double> x, w;
-  for (size_t i = 0; i < rule.nodes.size(); ++i) {
-    x.push_back(0.5 * (1.0 + rule.nodes[i]));
-    w.push_back(0.5 * rule.weights[i]);
-  }
-  Rgb up(0.0), down(0.0);
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double mu = x[i];
+  const Rgb down = test::hemisphere_flux_of(48, [&](double mu) {
     AirSegment s;  // on the ground looking up; the sun at the zenith, so nu = mu
     s.in_air = true;
     s.r = R_g;
@@ -191,7 +178,9 @@ TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere)
     s.mu_s = 1.0;
     s.nu = mu;
     s.length = distance_to_top_boundary(R_g, mu, R_t);
-    down += luts.radiance_along(s).radiance * (2.0 * std::numbers::pi * mu * w[i]);
+    return luts.radiance_along(s).radiance;
+  });
+  const Rgb up = test::hemisphere_flux_of(48, [&](double mu) {
     AirSegment t;  // at the top looking down
     t.in_air = true;
     t.r = R_t;
@@ -200,8 +189,8 @@ TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere)
     t.nu = -mu;
     t.ray_hits_ground = ray_intersects_ground(R_t, -mu, R_g);
     t.length = distance_to_nearest_boundary(R_t, -mu, R_g, R_t, t.ray_hits_ground);
-    up += luts.radiance_along(t).radiance * (2.0 * std::numbers::pi * mu * w[i]);
-  }
+    return luts.radiance_along(t).radiance;
+  });
   const Rgb transmitted = reference_transmittance(p, R_g, 1.0, p.thickness());
   for (int c = 0; c < 3; ++c) {
     const double scattered = 1.0 - transmitted[c];
