@@ -21,34 +21,6 @@ double density_at_altitude(const DensityProfile& profile, double altitude_m, dou
   return 0.0;
 }
 
-double rayleigh_phase(double nu) {
-  return 3.0 / (16.0 * std::numbers::pi) * (1.0 + nu * nu);
-}
-
-double cornette_shanks_phase(double nu, double g) {
-  const double g2 = g * g;
-  const double denom = std::max(1.0 + g2 - 2.0 * g * nu, 1e-300);
-  return 3.0 / (8.0 * std::numbers::pi) * (1.0 - g2) * (1.0 + nu * nu) /
-         ((2.0 + g2) * denom * std::sqrt(denom));
-}
-
-double henyey_greenstein_phase(double nu, double g) {
-  const double g2 = g * g;
-  const double denom = std::max(1.0 + g2 - 2.0 * g * nu, 1e-300);
-  return (1.0 - g2) / (4.0 * std::numbers::pi * denom * std::sqrt(denom));
-}
-
-double component_phase(const Component& component, double nu) {
-  switch (component.phase) {
-    case PhaseKind::rayleigh: return rayleigh_phase(nu);
-    case PhaseKind::cornette_shanks: return cornette_shanks_phase(nu, component.g);
-    case PhaseKind::henyey_greenstein: return henyey_greenstein_phase(nu, component.g);
-    case PhaseKind::none: return 0.0;
-  }
-  return 0.0;
-}
-
-
 Columns densities_at_altitude(const AtmosphereParams& params, double altitude_m) {
   Columns d;
   for (int i = 0; i < kComponentCount; ++i) {

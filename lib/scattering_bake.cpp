@@ -1,6 +1,7 @@
 #include "scattering_bake.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -139,7 +140,99 @@ Rgb hemisphere_irradiance(double mu_s, const std::vector<Direction>& dirs, Radia
   return e;
 }
 
+// The Rayleigh-weighted mean of a light over directions, sum_k w_k L_k (1 + c_k^2) / sum_k w_k
+// (1 + c_k^2) with c_k = omega_k . v, from moments (see the orders of scattering' density).
+// extra (if given) multiplies every weight.
+class RayleighMoments {
+ public:
+  RayleighMoments() = default;
+  template <class Directions>
+  RayleighMoments(const std::vector<double>& ox, const std::vector<double>& oy, const std::vector<double>& oz,
+                  const Directions& dirs, const std::vector<Rgb>& light, const std::vector<double>* extra) {
+    light_.fill(Rgb(0.0));
+    weight_.fill(0.0);
+    for (size_t k = 0; k < light.size(); ++k) {
+      const double w = dirs[k].weight * (extra ? (*extra)[k] : 1.0);
+      const double o[7] = {1.0, ox[k] * ox[k], oy[k] * oy[k], oz[k] * oz[k], ox[k] * oy[k], ox[k] * oz[k], oy[k] * oz[k]};
+      const Rgb wl = light[k] * w;
+      for (int i = 0; i < 7; ++i) {
+        light_[i] += wl * o[i];
+        weight_[i] += w * o[i];
+      }
+    }
+  }
+  Rgb mean(double vx, double vy, double vz) const {
+    const double v[7] = {1.0, vx * vx, vy * vy, vz * vz, 2.0 * vx * vy, 2.0 * vx * vz, 2.0 * vy * vz};
+    Rgb light = light_[0];
+    double norm = weight_[0];
+    for (int i = 1; i < 7; ++i) {
+      light += light_[i] * v[i];
+      norm += weight_[i] * v[i];
+    }
+    return norm > 0.0 ? light / norm : Rgb(0.0);
+  }
+
+ private:
+  std::array<Rgb, 7> light_;      // 1 (for the constant term), xx, yy, zz, xy, xz, yz
+  std::array<double, 7> weight_{};
+};
+
 }  // namespace
+
+PhaseProductKernel::PhaseProductKernel(const Component& a, const Component& b) {
+  constexpr int kMaxOrder = 2000;
+  const std::vector<double> ma = phase_moments(a, kMaxOrder), mb = phase_moments(b, kMaxOrder);
+  for (int l = 0; l <= kMaxOrder; ++l) {
+    const double c = (2.0 * l + 1.0) / (4.0 * kPi) * ma[l] * mb[l];
+    coefficients_.push_back(c);
+    if (l > 2 && std::abs(c) < 1e-9 * coefficients_[0]) {
+      converged_ = true;
+      break;
+    }
+  }
+}
+
+double PhaseProductKernel::operator()(double x) const {
+  double p0 = 1.0, p1 = x, k = coefficients_.empty() ? 0.0 : coefficients_[0];
+  if (coefficients_.size() > 1) k += coefficients_[1] * x;
+  for (size_t i = 1; i + 1 < coefficients_.size(); ++i) {
+    const double l = static_cast<double>(i);
+    const double p2 = ((2.0 * l + 1.0) * x * p1 - l * p0) / (l + 1.0);
+    k += coefficients_[i + 1] * p2;
+    p0 = p1;
+    p1 = p2;
+  }
+  return std::max(k, 0.0);
+}
+
+std::vector<double> phase_moments(const Component& phase, int max_order) {
+  std::vector<double> m(max_order + 1, 0.0);
+  if (phase.phase == PhaseKind::rayleigh) {  // 1/(4 pi) (1 + P_2 / 2): p_0 = 1, p_2 = 1/10
+    m[0] = 1.0;
+    if (max_order >= 2) m[2] = 0.1;
+    return m;
+  }
+  // Gauss-Legendre in u with c = 1 - 2 u^2 (dense at the forward peak): 256 panels of 8 nodes.
+  static const GaussLegendre rule(8);
+  constexpr int kPanels = 256;
+  for (int i = 0; i < kPanels; ++i) {
+    for (size_t k = 0; k < rule.nodes.size(); ++k) {
+      const double u = (i + 0.5 * (1.0 + rule.nodes[k])) / kPanels;
+      const double c = 1.0 - 2.0 * u * u;
+      const double f = component_phase(phase, c) * (0.5 * rule.weights[k] / kPanels) * 4.0 * u * 2.0 * kPi;
+      double p0 = 1.0, p1 = c;
+      m[0] += f;
+      if (max_order >= 1) m[1] += f * c;
+      for (int l = 1; l < max_order; ++l) {
+        const double p2 = ((2.0 * l + 1.0) * c * p1 - l * p0) / (l + 1.0);
+        m[l + 1] += f * p2;
+        p0 = p1;
+        p1 = p2;
+      }
+    }
+  }
+  return m;
+}
 
 bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d) {
   // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) anywhere on
@@ -308,6 +401,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       if (multiple.transfer) transfer_r[k] = multiple.transfer->radius_weights(r_t[k]);
       od_rows[k] = od.radius_row(r_t[k]);
     }
+    const ScatteringLut::RayWeights source_row =
+        multiple.table ? multiple.table->ray_weights(row.r, row.mu, row.hits_ground) : ScatteringLut::RayWeights{};
     std::vector<double> crossings;
     for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
       for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
@@ -343,9 +438,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
           }
         } else if (multiple.table && source_multiple >= 0) {
           Rgb q[3];
-          multiple.table->lookup(row.r, row.mu, mu_s, nu, row.hits_ground, q);
+          multiple.table->lookup(source_row, mu_s, nu, q);
           ms = q[source_multiple];
-          
         }
         size_t k = 0;
         auto put = [&](const Rgb& v) {
@@ -399,17 +493,31 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   // Order 1 as the orders above read it: the table, except in the twilight band, where a 4D
   // table cannot follow the light (radiance_along integrates it directly there too): the
   // earth views' p95 against the Monte Carlo 3.8 % -> 3.5 %, max 6.5 % -> 5.7 %.
-  auto single_light = [&](double r, double mu, double mu_s, double nu, bool hits) {
+  const int single_rayleigh = single.quantity_index(ScatteringQuantity::rayleigh);
+  const int single_mie = single.quantity_index(ScatteringQuantity::mie);
+  auto single_parts = [&](double r, double mu, double mu_s, double nu, bool hits) {
     const double d = distance_to_nearest_boundary(r, mu, R_g, R_t, hits);
-    if (near_shadow(p, r, mu, mu_s, nu, d)) {
-      const PhaseFreeSingle s = phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
-      Rgb l(0.0);
-      if (p.rayleigh) l += s.rayleigh * rayleigh_phase(nu);
-      if (p.mie) l += s.mie * component_phase(*p.mie, nu);
-      return l;
-    }
-    return table_radiance(p, single, r, mu, mu_s, nu, hits);
+    if (near_shadow(p, r, mu, mu_s, nu, d)) return phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
+    Rgb q[3];
+    single.lookup(r, mu, mu_s, nu, hits, q);
+    PhaseFreeSingle s;
+    if (single_rayleigh >= 0) s.rayleigh = q[single_rayleigh];
+    if (single_mie >= 0) s.mie = q[single_mie];
+    return s;
   };
+  auto single_light = [&](double r, double mu, double mu_s, double nu, bool hits) {
+    const PhaseFreeSingle s = single_parts(r, mu, mu_s, nu, hits);
+    Rgb l(0.0);
+    if (p.rayleigh) l += s.rayleigh * rayleigh_phase(nu);
+    if (p.mie) l += s.mie * component_phase(*p.mie, nu);
+    return l;
+  };
+  const PhaseProductKernel mie_mie = p.mie ? PhaseProductKernel(*p.mie, *p.mie) : PhaseProductKernel();
+  const PhaseProductKernel rayleigh_mie =
+      p.mie && p.rayleigh ? PhaseProductKernel(*p.rayleigh, *p.mie) : PhaseProductKernel();
+  // Order 2 keeps the Mie single scattering's phase apart when the kernels converge (g up to
+  // about 0.99): see the density below.
+  const bool split_mie = p.mie && mie_mie.converged();
   e_prev1 = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) { return single_light(R_g, mu, mu_s, nu, false); });
 
   // Radiance of order 1 per texel, for the stopping rule.
@@ -428,10 +536,16 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   for (int n = 2; n <= max_order; ++n) {
     // The light of order n - 1 arriving at radius r from direction dir (looking along it), and,
     // from below, the ground's reflection of the irradiance of order n - 2.
-    auto incoming_light = [&](double r, double mu_s, const Direction& dir) {
+    // split: order 2's Mie single scattering apart, without its phase function, in *mie_free
+    // (then the return value holds the rest).
+    auto incoming_light = [&](double r, double mu_s, const Direction& dir, Rgb* mie_free = nullptr) {
       const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
       Rgb l(0.0);
-      if (n == 2) {
+      if (n == 2 && mie_free) {
+        const PhaseFreeSingle s = single_parts(r, dir.mu, mu_s, nu, dir.hits_ground);
+        if (p.rayleigh) l = s.rayleigh * rayleigh_phase(nu);
+        *mie_free = s.mie;
+      } else if (n == 2) {
         l = single_light(r, dir.mu, mu_s, nu, dir.hits_ground);
       } else {
         Rgb q[1];
@@ -460,13 +574,37 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
       std::vector<Direction> dirs;
       sphere_directions(r, R_g, 8, 16, false, dirs);
-      std::vector<Rgb> incoming(dirs.size());
+      // incoming[k]: the light from direction k whose angular structure the directions resolve;
+      // peaked[k]: order 2's Mie single scattering without its phase function (split_mie).
+      const bool split = n == 2 && split_mie;
+      std::vector<Rgb> incoming(dirs.size()), peaked(split ? dirs.size() : 0);
+      std::vector<double> sun_phase(split ? dirs.size() : 0);
       for (size_t k = 0; k < dirs.size(); ++k) {
-        incoming[k] = incoming_light(r, mu_s, dirs[k]);
+        incoming[k] = incoming_light(r, mu_s, dirs[k], split ? &peaked[k] : nullptr);
+        if (split) sun_phase[k] = component_phase(*p.mie, sun_nu(dirs[k].mu, dirs[k].sin_theta, dirs[k].cos_phi, mu_s));
       }
       const Columns dens = densities_at_altitude(p, r - R_g);
       const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
       const Rgb sigma_m = p.mie ? p.mie->scattering * dens[ComponentId::mie] : Rgb(0.0);
+      std::vector<double> ox(dirs.size()), oy(dirs.size()), oz(dirs.size());
+      for (size_t k = 0; k < dirs.size(); ++k) {
+        ox[k] = dirs[k].sin_theta * dirs[k].cos_phi;
+        oy[k] = dirs[k].sin_theta * dirs[k].sin_phi;
+        oz[k] = dirs[k].mu;
+      }
+      // Rayleigh's phase is 1 + c^2 up to a constant, quadratic in the view direction v: its
+      // weighted sums over the directions are moments taken once per (r, mu_s),
+      //   sum_k w_k L_k (1 + (omega_k . v)^2) = S + v^T M v,
+      // exactly the direct sum at a fraction of its cost. Directions omega = (sin cos phi,
+      // sin sin phi, mu) in the frame with the sun in the x-z plane.
+      const RayleighMoments smooth_r(ox, oy, oz, dirs, incoming, nullptr);
+      const RayleighMoments peaked_r = split ? RayleighMoments(ox, oy, oz, dirs, peaked, &sun_phase) : RayleighMoments();
+      std::vector<Rgb> peaked_w(split ? dirs.size() : 0);
+      std::vector<double> sun_w(split ? dirs.size() : 0);
+      for (size_t k = 0; k < peaked_w.size(); ++k) {
+        sun_w[k] = dirs[k].weight * sun_phase[k];
+        peaked_w[k] = peaked[k] * sun_w[k];
+      }
       for (int mu_i = 0; mu_i < sizes.mu; ++mu_i) {
         bool hits;
         const double mu_v = scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits);
@@ -476,28 +614,34 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           const double denom = sin_v * sin_s;
           const double cos_phi_v = denom > 1e-12 ? std::clamp((nu_v - mu_v * mu_s) / denom, -1.0, 1.0) : 1.0;
           const double sin_phi_v = std::sqrt(std::max(0.0, 1.0 - cos_phi_v * cos_phi_v));
-          Rgb sum_r(0.0), sum_m(0.0);
-          double norm_r = 0.0, norm_m = 0.0;
-          for (size_t k = 0; k < dirs.size(); ++k) {
-            const Direction& dir = dirs[k];
-            const double c = clamp_cosine(dir.mu * mu_v +
-                                          dir.sin_theta * sin_v * (dir.cos_phi * cos_phi_v + dir.sin_phi * sin_phi_v));
-            if (p.rayleigh) {
-              const double w = dir.weight * rayleigh_phase(c);
-              sum_r += incoming[k] * w;
-              norm_r += w;
-            }
-            if (p.mie) {
-              const double w = dir.weight * component_phase(*p.mie, c);
+          const double vx = sin_v * cos_phi_v, vy = sin_v * sin_phi_v, vz = mu_v;
+          // Each sum over the directions is normalised by the same sum of its weights and scaled
+          // by the weights' exact integral: 1 for one phase function (so the Mie forward peak,
+          // which falls between the directions, neither gains nor loses energy), and for order
+          // 2's Mie single scattering, sharp about the sun, the product kernel K(nu_v) of the two
+          // phase functions. Facing a low sun, the two peaks overlap where only a few of the
+          // directions lie, and order 2 was 10 % low in red.
+          Rgb j(0.0);
+          if (p.rayleigh) {
+            j += sigma_r * smooth_r.mean(vx, vy, vz);
+            if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * rayleigh_mie(nu_v);
+          }
+          if (p.mie) {
+            Rgb sum_m(0.0), sum_p(0.0);
+            double norm_m = 0.0, norm_p = 0.0;
+            for (size_t k = 0; k < dirs.size(); ++k) {
+              const double ph = component_phase(*p.mie, clamp_cosine(ox[k] * vx + oy[k] * vy + oz[k] * vz));
+              const double w = dirs[k].weight * ph;
               sum_m += incoming[k] * w;
               norm_m += w;
+              if (split) {
+                sum_p += peaked_w[k] * ph;
+                norm_p += sun_w[k] * ph;
+              }
             }
+            if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
+            if (norm_p > 0.0) j += sigma_m * sum_p / norm_p * mie_mie(nu_v);
           }
-          // Each phase function's discrete integral is normalised to 1, so the Mie forward
-          // peak, which falls between the directions, neither gains nor loses energy.
-          Rgb j(0.0);
-          if (norm_r > 0.0) j += sigma_r * sum_r / norm_r;
-          if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
           float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3];
           for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0));
         }
@@ -529,16 +673,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const TableRow row = table_row(domain, sizes, y);
       std::vector<CachedNode> cached;
       cache_ray_nodes(base, row.r, row.mu, row.d, row.hits_ground, cached);
+      std::vector<ScatteringLut::RayWeights> at_node(cached.size());
+      for (size_t k = 0; k < cached.size(); ++k)
+        at_node[k] = density_table.ray_weights(cached[k].r_t, mu_at(row.r, row.mu, cached[k].t, cached[k].r_t), row.hits_ground);
       for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
         for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
           const double mu_s = table_mu_s(domain, sizes, mu_s_i);
           const double nu = table_nu(sizes, row.mu, mu_s, nu_i);
           Rgb l(0.0);
-          for (const CachedNode& node : cached) {
-            const double mu_t = mu_at(row.r, row.mu, node.t, node.r_t);
-            const double mu_s_t = mu_s_at(row.r, mu_s, nu, node.t, node.r_t);
+          for (size_t k = 0; k < cached.size(); ++k) {
+            const CachedNode& node = cached[k];
             Rgb q[1];
-            density_table.lookup(node.r_t, mu_t, mu_s_t, nu, row.hits_ground, q);
+            density_table.lookup(at_node[k], mu_s_at(row.r, mu_s, nu, node.t, node.r_t), nu, q);
             l += q[0] * node.to_start * node.weight;
           }
           float* out = &order[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * 3];

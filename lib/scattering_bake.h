@@ -58,6 +58,27 @@ SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radianc
 SunAngleTable bake_sky_irradiance(const LutSet& base, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
                                   int r_texels, const BakeOptions& options);
 
+// Legendre moments p_l = 2 pi int_{-1}^{1} P(c) P_l(c) dc, l = 0..max_order, of a component's phase
+// function (p_0 = 1; Henyey-Greenstein's are g^l).
+std::vector<double> phase_moments(const Component& phase, int max_order);
+
+// The integral over the sphere of the product of two phase functions, K(x) = int P_a(omega . v)
+// P_b(omega . s) d omega with x = v . s, by Funk-Hecke from their Legendre moments:
+// K(x) = sum_l (2l + 1) / (4 pi) p_l^a p_l^b P_l(x). The series converges like (g_a g_b)^l;
+// converged() is false past 2000 terms (g above about 0.99). For two Henyey-Greenstein
+// functions it is Henyey-Greenstein with g_a g_b.
+class PhaseProductKernel {
+ public:
+  PhaseProductKernel() = default;
+  PhaseProductKernel(const Component& a, const Component& b);
+  bool converged() const { return converged_; }
+  double operator()(double x) const;
+
+ private:
+  std::vector<double> coefficients_;
+  bool converged_ = false;
+};
+
 // Whether the segment [0, d] of the ray passes within the twilight band of the planet's shadow:
 // through the cylinder of radius R_g + h_twilight around the sun axis, behind the terminator.
 bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d);

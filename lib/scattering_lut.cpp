@@ -77,11 +77,7 @@ AxisWeight axis_weight(double index, int first, int last) {
 }
 }  // namespace
 
-void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const {
-  const size_t nq = quantities_.size();
-  // Accumulated in float (the texels are float): 9 values, a single-precision exp each.
-  float acc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  const size_t nv = std::min<size_t>(nq * 3, 9);
+ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool ray_hits_ground) const {
   const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   // A camera outside the covered radii is looked up at the nearest covered one (the query says
   // how many rows were clamped); the geometry of mu is taken at that radius too, so a ray never
@@ -91,40 +87,59 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
   const int half = sizes_.mu / 2;
   const double mu_index = scattering_mu_index(R_g, R_t, r, mu, ray_hits_ground, sizes_.mu);
   const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
+  RayWeights out;
+  out.r0 = wr.i0;
+  out.r1 = wr.i1;
+  out.wr = static_cast<float>(wr.w);
+  out.mu0 = wm.i0;
+  out.mu1 = wm.i1;
+  out.wmu = static_cast<float>(wm.w);
+  const double mu_h = horizon_mu(r, R_g);
+  out.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
+  if (normalized_) {
+    const double d = ray_hits_ground ? distance_to_bottom_boundary(r, out.mu, R_g) : distance_to_top_boundary(r, out.mu, R_t);
+    out.factor = ray_length_factor(R_g, R_t, d);
+  }
+  return out;
+}
+
+void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const {
+  lookup(ray_weights(r, mu, ray_hits_ground), mu_s, nu, out);
+}
+
+void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const {
+  const size_t nq = quantities_.size();
+  // Accumulated in float (the texels are float): 9 values, a single-precision exp each.
+  float acc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const size_t nv = std::min<size_t>(nq * 3, 9);
+  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   const AxisWeight ws =
       axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
-  const AxisWeight wn = axis_weight(scattering_x_nu(mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
+  const AxisWeight wn = axis_weight(scattering_x_nu(ray.mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
   const int w = width();
   for (int a = 0; a < 2; ++a) {
-    const double fa = a ? wr.w : 1.0 - wr.w;
-    if (fa == 0.0) continue;
-    const int ri = a ? wr.i1 : wr.i0;
+    const float fa = a ? ray.wr : 1.0f - ray.wr;
+    if (fa == 0.0f) continue;
+    const int ri = a ? ray.r1 : ray.r0;
     for (int b = 0; b < 2; ++b) {
-      const double fb = fa * (b ? wm.w : 1.0 - wm.w);
-      if (fb == 0.0) continue;
-      const size_t row = size_t(ri * sizes_.mu + (b ? wm.i1 : wm.i0)) * w;
+      const float fb = fa * (b ? ray.wmu : 1.0f - ray.wmu);
+      if (fb == 0.0f) continue;
+      const size_t row = size_t(ri * sizes_.mu + (b ? ray.mu1 : ray.mu0)) * w;
       for (int c = 0; c < 2; ++c) {
-        const double fc = fb * (c ? wn.w : 1.0 - wn.w);
-        if (fc == 0.0) continue;
+        const float fc = fb * static_cast<float>(c ? wn.w : 1.0 - wn.w);
+        if (fc == 0.0f) continue;
         const int col0 = (c ? wn.i1 : wn.i0) * sizes_.mu_s;
         for (int e = 0; e < 2; ++e) {
-          const double f = fc * (e ? ws.w : 1.0 - ws.w);
-          if (f == 0.0) continue;
+          const float f = fc * static_cast<float>(e ? ws.w : 1.0 - ws.w);
+          if (f == 0.0f) continue;
           const float* t = &log_texels_[(row + col0 + (e ? ws.i1 : ws.i0)) * nq * 3];
-          const float ff = static_cast<float>(f);
-          for (size_t k = 0; k < nv; ++k) acc[k] += ff * t[k];
+          for (size_t k = 0; k < nv; ++k) acc[k] += f * t[k];
         }
       }
     }
   }
-  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(std::exp(acc[3 * q]), std::exp(acc[3 * q + 1]), std::exp(acc[3 * q + 2]));
-  if (normalized_) {
-    const double mu_h = horizon_mu(r, R_g);
-    const double d = ray_hits_ground ? distance_to_bottom_boundary(r, std::min(clamp_cosine(mu), mu_h), R_g)
-                                     : distance_to_top_boundary(r, std::max(clamp_cosine(mu), mu_h), R_t);
-    const double factor = ray_length_factor(R_g, R_t, d);
-    for (size_t q = 0; q < nq; ++q) out[q] *= factor;
-  }
+  for (size_t q = 0; q < nq; ++q)
+    out[q] = Rgb(std::exp(acc[3 * q]), std::exp(acc[3 * q + 1]), std::exp(acc[3 * q + 2])) * ray.factor;
 }
 
 SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {

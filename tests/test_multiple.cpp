@@ -131,17 +131,17 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 
 #ifdef ATMOLUT_LONG_TESTS
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.045, 0.08, 0.2, 0.65}, Bounds{"mars", 0.17, 0.4, 0.5, 1.0},
+                         ::testing::Values(Bounds{"earth", 0.03, 0.07, 0.2, 0.65}, Bounds{"mars", 0.06, 0.17, 0.5, 1.0},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 4.6e-2 max 9.5e-2, fast p95 0.18 max 0.58; mars exact p95 0.147 max 0.34,
-// fast p95 0.45 max 0.90. The targets (exact 1 % p95, 2 % max; fast 5 % p95) are not
-// met: the errors sit in twilight (the orders' quadrature of the twilight arch) and, for mars,
-// in the forward (Mie) aureole and the horizon band.
+// earth exact p95 4.6e-2 max 9.5e-2, fast p95 0.18 max 0.58; mars exact p95 6.0e-2 max 0.155
+// (0.147 and 0.34 before order 2's Mie-by-Mie product kernel), fast p95 0.45 max 0.90. The
+// issue's targets (exact 1 % p95, 2 % max; fast 5 % p95) are not met: the errors sit in twilight
+// (the 4D table's azimuth and sun axes there) and, for mars, the horizon band.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.055, 0.11, 0.2, 0.65}, Bounds{"mars", 0.17, 0.4, 0.5, 1.0}),
+                         ::testing::Values(Bounds{"earth", 0.055, 0.11, 0.2, 0.65}, Bounds{"mars", 0.07, 0.17, 0.5, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
@@ -233,8 +233,9 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
 // nodes), and against the Monte Carlo limited to two events. Measured (R, G, B):
 //   ground, view 75 deg, sun 30 deg, az 180: Monte Carlo within 0.4 % of the quadrature, LUT
 //     2.8 %, 2.7 %, 2.1 % low;
-//   ground, view 87 deg, sun 80 deg, facing the sun: Monte Carlo within 1 %, LUT 10.5 %, 4.6 %,
-//     2.1 % low (the Mie forward peak between the density's directions);
+//   ground, view 87 deg, sun 80 deg, facing the sun: Monte Carlo within 1 %, LUT 2.1 %, 1.5 %,
+//     1.2 % low (10.5 %, 4.6 %, 2.1 % before the Mie-by-Mie term got its exact product kernel:
+//     the two forward peaks overlap between the density's directions);
 //   10 km, view 5 deg, sun 96 deg (twilight; the quadrature converges slowly there, 24 + 24 x 48
 //     x 24 moves it up to 3 %): Monte Carlo within 1.3 standard errors (4-6 % each), LUT -3.7 %,
 //     -4.5 %, +6.0 %.
@@ -249,7 +250,7 @@ TEST(LongMultipleScattering, OrderTwoAgainstDirectQuadrature) {
   struct Case {
     double altitude_m, view_deg, sun_deg, azimuth_deg, lut_tolerance, monte_carlo_tolerance;
   };
-  for (const Case& c : {Case{0.0, 75.0, 30.0, 180.0, 0.04, 0.02}, Case{0.0, 87.0, 80.0, 0.0, 0.12, 0.03},
+  for (const Case& c : {Case{0.0, 75.0, 30.0, 180.0, 0.04, 0.02}, Case{0.0, 87.0, 80.0, 0.0, 0.04, 0.03},
                         Case{1e4, 5.0, 96.0, 0.0, 0.08, 0.08}}) {
     const ViewRay ray = view_ray_from_angles(R_g, c.altitude_m, c.view_deg * deg, c.sun_deg * deg, c.azimuth_deg * deg, -1.0);
     const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), R_g, R_t);

@@ -14,7 +14,8 @@
 #include <atmolut/reference.h>
 
 #include "hard_cases.h"
-#include "scattering_bake.h"  // internal: the irradiance quadrature on a synthetic table
+#include "quadrature.h"
+#include "scattering_bake.h"  // internal: the irradiance quadrature on a synthetic table, the phase kernel
 
 using namespace atmolut;
 
@@ -335,4 +336,63 @@ TEST(InScatter, Float16StorageMatchesFloat32) {
   // and coarser below (subnormals), where the deepest twilight texels of the table sit.
   EXPECT_LE(worst, 5e-3);
   EXPECT_NE(f16.scattering()->texels(), f32.scattering()->texels());  // it really was rounded
+}
+
+// The orders of scattering scale order 2's Mie-by-Mie term by the exact integral of the product
+// of the two phase functions (Funk-Hecke over their Legendre moments). Two Henyey-Greenstein
+// functions convolve to Henyey-Greenstein with the product of their g: a closed form.
+TEST(PhaseProductKernel, HenyeyGreensteinPairIsHenyeyGreensteinOfTheProduct) {
+  Component a, b;
+  a.phase = b.phase = PhaseKind::henyey_greenstein;
+  a.g = 0.7;
+  b.g = 0.5;
+  const detail::PhaseProductKernel k(a, b);
+  ASSERT_TRUE(k.converged());
+  for (double x : {-1.0, -0.5, 0.0, 0.5, 0.9, 0.99, 1.0})
+    EXPECT_NEAR(k(x), henyey_greenstein_phase(x, 0.35), 1e-8 * henyey_greenstein_phase(x, 0.35)) << "x " << x;
+  // g near 1 is a delta function the series cannot follow: the bake then keeps the old rule.
+  a.g = b.g = 0.999;
+  EXPECT_FALSE(detail::PhaseProductKernel(a, b).converged());
+}
+
+// Cornette-Shanks (earth's and mars's Mie) against a direct quadrature over the sphere, in the
+// frame with s at the pole: panels in the polar angle cut at the two peaks (0 and theta).
+// Both measured within 2e-10 (relative).
+TEST(PhaseProductKernel, CornetteShanksAgainstDirectQuadrature) {
+  Component mie;
+  mie.phase = PhaseKind::cornette_shanks;
+  mie.g = 0.85;
+  EXPECT_NEAR(detail::phase_moments(mie, 4)[0], 1.0, 1e-9);
+  const detail::PhaseProductKernel k(mie, mie);
+  ASSERT_TRUE(k.converged());
+  const detail::GaussLegendre rule(16);
+  for (double theta_deg : {0.0, 5.0, 20.0, 60.0, 150.0}) {
+    const double theta = theta_deg * std::numbers::pi / 180.0;
+    std::vector<double> cuts = {0.0, std::numbers::pi};
+    for (int i = 1; i < 64; ++i) {  // graded towards both peaks
+      const double f = std::pow(double(i) / 64.0, 2.0);
+      cuts.push_back(f * std::numbers::pi);
+      if (theta > 0.0) {
+        cuts.push_back(theta * (1.0 - f));
+        cuts.push_back(theta + f * (std::numbers::pi - theta));
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    double direct = 0.0;
+    const int azimuths = 2048;
+    for (size_t p = 0; p + 1 < cuts.size(); ++p) {
+      const double lo = cuts[p], hi = cuts[p + 1];
+      if (!(hi > lo)) continue;
+      for (size_t i = 0; i < rule.nodes.size(); ++i) {
+        const double alpha = 0.5 * (lo + hi) + 0.5 * (hi - lo) * rule.nodes[i], w = 0.5 * (hi - lo) * rule.weights[i];
+        double ring = 0.0;
+        for (int j = 0; j < azimuths; ++j) {
+          const double phi = (j + 0.5) * 2.0 * std::numbers::pi / azimuths;
+          ring += component_phase(mie, std::cos(alpha) * std::cos(theta) + std::sin(alpha) * std::sin(theta) * std::cos(phi));
+        }
+        direct += w * std::sin(alpha) * component_phase(mie, std::cos(alpha)) * ring * 2.0 * std::numbers::pi / azimuths;
+      }
+    }
+    EXPECT_NEAR(k(std::cos(theta)), direct, 1e-8 * direct) << "theta " << theta_deg;
+  }
 }

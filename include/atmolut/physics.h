@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "atmolut/params.h"
 
@@ -13,10 +14,27 @@ namespace atmolut {
 double density_at_altitude(const DensityProfile& profile, double altitude_m, double thickness_m);
 
 // Phase functions, normalised over the sphere (per steradian); nu = cosine of the scattering angle.
-double rayleigh_phase(double nu);
-double cornette_shanks_phase(double nu, double g);
-double henyey_greenstein_phase(double nu, double g);
-double component_phase(const Component& component, double nu);
+// Inline: the orders of scattering evaluate them for every pair of directions.
+inline double rayleigh_phase(double nu) { return 3.0 / (16.0 * std::numbers::pi) * (1.0 + nu * nu); }
+inline double cornette_shanks_phase(double nu, double g) {
+  const double g2 = g * g;
+  const double denom = std::max(1.0 + g2 - 2.0 * g * nu, 1e-300);
+  return 3.0 / (8.0 * std::numbers::pi) * (1.0 - g2) * (1.0 + nu * nu) / ((2.0 + g2) * denom * std::sqrt(denom));
+}
+inline double henyey_greenstein_phase(double nu, double g) {
+  const double g2 = g * g;
+  const double denom = std::max(1.0 + g2 - 2.0 * g * nu, 1e-300);
+  return (1.0 - g2) / (4.0 * std::numbers::pi * denom * std::sqrt(denom));
+}
+inline double component_phase(const Component& component, double nu) {
+  switch (component.phase) {
+    case PhaseKind::rayleigh: return rayleigh_phase(nu);
+    case PhaseKind::cornette_shanks: return cornette_shanks_phase(nu, component.g);
+    case PhaseKind::henyey_greenstein: return henyey_greenstein_phase(nu, component.g);
+    case PhaseKind::none: return 0.0;
+  }
+  return 0.0;
+}
 
 // Column density (metres of air at peak density) of each component, indexed by ComponentId;
 // unmodelled components stay 0.

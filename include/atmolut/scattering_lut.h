@@ -63,6 +63,16 @@ class ScatteringLut {
   // light in proportion to their length, which the r axis does not resolve: interpolating the
   // light itself doubled it 15 m above the ground).
   void lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const;
+  // The same in two steps, for many lookups along one (r, mu) with different suns (the nodes of
+  // a bake's rays): the r and mu parts (and the ray-length factor) are taken once.
+  struct RayWeights {
+    int r0 = 0, r1 = 0, mu0 = 0, mu1 = 0;
+    float wr = 0.0f, wmu = 0.0f;
+    double mu = 0.0;       // clamped to the half of the mu axis the ray uses
+    double factor = 1.0;   // ray_length_factor, or 1 when the table is not normalized
+  };
+  RayWeights ray_weights(double r, double mu, bool ray_hits_ground) const;
+  void lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const;
 
  private:
   ScatteringDomain domain_;
