@@ -252,13 +252,16 @@ std::vector<std::string> quantity_names(const std::vector<ScatteringQuantity>& q
 }
 
 constexpr ScatteringQuantity kAllQuantities[] = {ScatteringQuantity::rayleigh, ScatteringQuantity::mie,
-                                                 ScatteringQuantity::multiple};
+                                                 ScatteringQuantity::multiple, ScatteringQuantity::multiple_mie};
 
 const char* quantity_meaning(const std::string& quantity) {
   if (quantity == "rayleigh")
     return "single-scattered Rayleigh light without its phase function, unit solar irradiance, per sr";
   if (quantity == "mie") return "single-scattered Mie light without its phase function, unit solar irradiance, per sr";
   if (quantity == "multiple") return "orders >= 2 including ground-reflected light, unit solar irradiance, per sr";
+  if (quantity == "multiple_mie")
+    return "order 2's Mie-by-Mie light without its kernel (multiply by the integral over the sphere of the product of two Mie "
+           "phase functions at the view-sun cosine), unit solar irradiance, per sr";
   if (quantity == kKindIrradiance)
     return "sky irradiance on a horizontal surface (no direct sun), unit solar irradiance";
   if (quantity == kKindMultipleTransfer) return "Hillaire 2020 Psi_ms, per unit scattering coefficient";
@@ -386,7 +389,7 @@ void check_scattering_matches(const ScatteringLut& lut, const AtmosphereParams& 
   for (size_t i = 1; i < lut.quantities().size(); ++i)
     if (!(lut.quantities()[i - 1] < lut.quantities()[i]))
       fail(path, "refusing to write quantities {" + join(quantity_names(lut.quantities())) +
-                     "}: they must be distinct and in the order rayleigh, mie, multiple");
+                     "}: they must be distinct and in the order rayleigh, mie, multiple, multiple_mie");
   check_writable_values(lut.texels(), path);
 }
 
@@ -635,7 +638,8 @@ void unscale_and_check(std::vector<float>& values, const std::vector<std::string
   }
 }
 
-// The quantities whose .R, .G and .B channels the file holds, in the order rayleigh, mie, multiple.
+// The quantities whose .R, .G and .B channels the file holds, in the order rayleigh, mie, multiple,
+// multiple_mie.
 std::vector<ScatteringQuantity> quantities_from_channels(const LutFileInfo& info, const std::string& path) {
   std::set<std::string> left(info.channels.begin(), info.channels.end());
   std::vector<ScatteringQuantity> quantities;
@@ -650,7 +654,7 @@ std::vector<ScatteringQuantity> quantities_from_channels(const LutFileInfo& info
   }
   if (!left.empty())
     fail(path, "unexpected channel " + join(std::vector<std::string>(left.begin(), left.end())) +
-                   " (a scattering table holds rayleigh, mie and multiple .R/.G/.B)");
+                   " (a scattering table holds rayleigh, mie, multiple and multiple_mie .R/.G/.B)");
   if (quantities.empty()) fail(path, "holds no rayleigh, mie or multiple channels");
   return quantities;
 }

@@ -52,10 +52,14 @@ bool LutSet::in_scattering_domain(double r, double mu_s) const {
 Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
   if (!tables_.scattering) return Rgb(0.0);
   const int i = tables_.scattering->quantity_index(ScatteringQuantity::multiple);
-  if (i < 0) return Rgb(0.0);
-  Rgb q[3];
+  const int j = tables_.scattering->quantity_index(ScatteringQuantity::multiple_mie);
+  if (i < 0 && j < 0) return Rgb(0.0);
+  Rgb q[4];
   tables_.scattering->lookup(r, mu, mu_s, nu, ray_hits_ground, q);
-  return q[i];
+  Rgb out(0.0);
+  if (i >= 0) out += q[i];
+  if (j >= 0 && params_.mie) out += q[j] * detail::mie_mie_kernel(*params_.mie, nu);
+  return out;
 }
 
 Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple) const {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <numbers>
 
 #include "atmolut/geometry.h"
@@ -234,6 +236,38 @@ std::vector<double> phase_moments(const Component& phase, int max_order) {
   return m;
 }
 
+double mie_mie_kernel(const Component& mie, double nu) {
+  constexpr int kIntervals = 1024;
+  struct Table {
+    PhaseKind kind;
+    double g;
+    std::vector<double> k;
+  };
+  thread_local const Table* last = nullptr;
+  if (!last || last->kind != mie.phase || last->g != mie.g) {
+    static std::mutex mutex;
+    static std::vector<std::unique_ptr<Table>> tables;
+    std::lock_guard<std::mutex> lock(mutex);
+    last = nullptr;
+    for (const auto& t : tables)
+      if (t->kind == mie.phase && t->g == mie.g) last = t.get();
+    if (!last) {
+      auto t = std::make_unique<Table>(Table{mie.phase, mie.g, {}});
+      const PhaseProductKernel kernel(mie, mie);
+      for (int i = 0; i <= kIntervals; ++i) {
+        const double s = double(i) / kIntervals;
+        t->k.push_back(kernel(1.0 - 2.0 * s * s));
+      }
+      tables.push_back(std::move(t));
+      last = tables.back().get();
+    }
+  }
+  const double x = std::clamp(std::sqrt(std::max(0.0, 0.5 * (1.0 - nu))), 0.0, 1.0) * kIntervals;
+  const int i0 = std::min(static_cast<int>(x), kIntervals - 1);
+  const double w = x - i0;
+  return last->k[i0] * (1.0 - w) + last->k[i0 + 1] * w;
+}
+
 bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d) {
   // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) anywhere on
   // the segment, or the segment passing through the cylinder of radius R_g + half the shell's
@@ -261,7 +295,7 @@ bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_
 
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
                    double nu, bool ray_hits_ground) {
-  Rgb q[3];
+  Rgb q[4];
   table.lookup(r, mu, mu_s, nu, ray_hits_ground, q);
   Rgb out(0.0);
   const auto& quantities = table.quantities();
@@ -270,6 +304,7 @@ Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, d
       case ScatteringQuantity::rayleigh: out += q[i] * rayleigh_phase(nu); break;
       case ScatteringQuantity::mie: out += q[i] * component_phase(*params.mie, nu); break;
       case ScatteringQuantity::multiple: out += q[i]; break;
+      case ScatteringQuantity::multiple_mie: out += q[i] * mie_mie_kernel(*params.mie, nu); break;
     }
   }
   return out;
@@ -375,6 +410,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
   if (p.mie) quantities.push_back(ScatteringQuantity::mie);
   const bool with_multiple = multiple.transfer || multiple.table;
   if (with_multiple) quantities.push_back(ScatteringQuantity::multiple);
+  const int source_mie = multiple.table ? multiple.table->quantity_index(ScatteringQuantity::multiple_mie) : -1;
+  if (source_mie >= 0) quantities.push_back(ScatteringQuantity::multiple_mie);
   const size_t nq = quantities.size();
   const int width = sizes.nu * sizes.mu_s;
   std::vector<float> texels(size_t(width) * sizes.r * sizes.mu * nq * 3);
@@ -429,7 +466,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
           if (p.rayleigh) single.rayleigh = sr * p.rayleigh->scattering;
           if (p.mie) single.mie = sm * p.mie->scattering;
         }
-        Rgb ms(0.0);
+        Rgb ms(0.0), ms_mie(0.0);
         if (multiple.transfer) {
           // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
           for (size_t k = 0; k < nodes.size(); ++k) {
@@ -437,9 +474,10 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
             ms += sigma_s[k] * multiple.transfer->lookup(transfer_r[k], mu_s_t) * t_start[k] * nodes[k].weight;
           }
         } else if (multiple.table && source_multiple >= 0) {
-          Rgb q[3];
+          Rgb q[4];
           multiple.table->lookup(source_row, mu_s, nu, q);
           ms = q[source_multiple];
+          if (source_mie >= 0) ms_mie = q[source_mie];
         }
         size_t k = 0;
         auto put = [&](const Rgb& v) {
@@ -449,6 +487,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         if (p.rayleigh) put(single.rayleigh);
         if (p.mie) put(single.mie);
         if (with_multiple) put(ms);
+        if (source_mie >= 0) put(ms_mie);
       }
     }
   });
@@ -531,7 +570,13 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       }
   }
 
-  ScatteringLut previous;  // L_{n-1} for n > 2
+  ScatteringLut previous;  // L_{n-1} for n > 2: multiple, and for n = 3 multiple_mie (kernel-free)
+  auto previous_light = [&](double r, double mu, double mu_s, double nu, bool hits) {
+    Rgb q[2];
+    previous.lookup(r, mu, mu_s, nu, hits, q);
+    return previous.quantities().size() > 1 ? q[0] + q[1] * mie_mie_kernel(*p.mie, nu) : q[0];
+  };
+  std::vector<float> sum_mie;  // order 2's Mie-by-Mie light without its kernel (split_mie)
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
   for (int n = 2; n <= max_order; ++n) {
     // The light of order n - 1 arriving at radius r from direction dir (looking along it), and,
@@ -548,9 +593,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       } else if (n == 2) {
         l = single_light(r, dir.mu, mu_s, nu, dir.hits_ground);
       } else {
-        Rgb q[1];
-        previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
-        l = q[0];
+        l = previous_light(r, dir.mu, mu_s, nu, dir.hits_ground);
       }
       if (dir.hits_ground) {
         const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
@@ -565,7 +608,13 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     // Over the same grid as L: a coarser mu axis for J (it is continuous across the horizon)
     // lost 4 % of order 2 at sun zenith 80 degrees, where Mie scattering forwards the bright
     // horizon band into near-horizontal views.
-    std::vector<float> density(texel_count * 3);
+    // Order 2's Mie-by-Mie term is kept without its kernel K(nu_v) in a second quantity (and so
+    // in the orders' tables and the stored table: multiple_mie): K is too sharp about the sun
+    // for the tables' sun and azimuth axes (with it folded in, mars's zenith 25 degrees from a
+    // high sun was 10 % too bright), the rest is smooth.
+    const bool keep_kernel_free = n == 2 && split_mie;
+    const size_t nq_order = keep_kernel_free ? 2 : 1;
+    std::vector<float> density(texel_count * 3 * nq_order);
     const std::string stage_j = "orders of scattering: density of order " + std::to_string(n);
     parallel_for(sizes.r * sizes.mu_s, options, stage_j, [&](int job) {
       const int r_i = job / sizes.mu_s, mu_s_i = job % sizes.mu_s;
@@ -621,7 +670,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           // 2's Mie single scattering, sharp about the sun, the product kernel K(nu_v) of the two
           // phase functions. Facing a low sun, the two peaks overlap where only a few of the
           // directions lie, and order 2 was 10 % low in red.
-          Rgb j(0.0);
+          Rgb j(0.0), j_free(0.0);
           if (p.rayleigh) {
             j += sigma_r * smooth_r.mean(vx, vy, vz);
             if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * rayleigh_mie(nu_v);
@@ -640,14 +689,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
               }
             }
             if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
-            if (norm_p > 0.0) j += sigma_m * sum_p / norm_p * mie_mie(nu_v);
+            if (norm_p > 0.0) j_free = sigma_m * sum_p / norm_p;
           }
-          float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3];
+          float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
           for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0));
+          if (keep_kernel_free)
+            for (int c = 0; c < 3; ++c) out[3 + c] = static_cast<float>(std::max(j_free[c], 0.0));
         }
       }
     });
-    const ScatteringLut density_table(domain, sizes, {ScatteringQuantity::multiple}, std::move(density), false);
+    std::vector<ScatteringQuantity> order_quantities = {ScatteringQuantity::multiple};
+    if (keep_kernel_free) order_quantities.push_back(ScatteringQuantity::multiple_mie);
+    const ScatteringLut density_table(domain, sizes, order_quantities, std::move(density), false);
     if (transfer) {
       // The mean over the sphere of the light of order n - 1 (and the ground's reflection of
       // order n - 2): J_n averaged over view directions is sigma_s times this.
@@ -667,7 +720,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     }
 
     // L_n: the density integrated along every texel's ray.
-    std::vector<float> order(texel_count * 3);
+    std::vector<float> order(texel_count * 3 * nq_order);
     const std::string stage_l = "orders of scattering: order " + std::to_string(n);
     parallel_for(sizes.r * sizes.mu, options, stage_l, [&](int y) {
       const TableRow row = table_row(domain, sizes, y);
@@ -680,26 +733,33 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
           const double mu_s = table_mu_s(domain, sizes, mu_s_i);
           const double nu = table_nu(sizes, row.mu, mu_s, nu_i);
-          Rgb l(0.0);
+          Rgb l[2] = {Rgb(0.0), Rgb(0.0)};
           for (size_t k = 0; k < cached.size(); ++k) {
             const CachedNode& node = cached[k];
-            Rgb q[1];
+            Rgb q[2];
             density_table.lookup(at_node[k], mu_s_at(row.r, mu_s, nu, node.t, node.r_t), nu, q);
-            l += q[0] * node.to_start * node.weight;
+            for (size_t i = 0; i < nq_order; ++i) l[i] += q[i] * node.to_start * node.weight;
           }
-          float* out = &order[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * 3];
-          for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(l[c] * row.scale, 0.0));
+          float* out = &order[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
+          for (size_t i = 0; i < nq_order; ++i)
+            for (int c = 0; c < 3; ++c) out[i * 3 + c] = static_cast<float>(std::max(l[i][c] * row.scale, 0.0));
         }
       }
     });
+    // The stopping rule adds the kernel-free part as is (K is about 1 on average over the sphere).
     Rgb added(0.0);
+    if (keep_kernel_free) sum_mie.assign(texel_count * 3, 0.0f);
     for (size_t i = 0; i < texel_count; ++i)
       for (int c = 0; c < 3; ++c) {
-        sum[i * 3 + c] += order[i * 3 + c];
-        added[c] += order[i * 3 + c];
+        sum[i * 3 + c] += order[i * 3 * nq_order + c];
+        added[c] += order[i * 3 * nq_order + c];
+        if (keep_kernel_free) {
+          sum_mie[i * 3 + c] = order[i * 6 + 3 + c];
+          added[c] += order[i * 6 + 3 + c];
+        }
       }
     total += added;
-    previous = ScatteringLut(domain, sizes, {ScatteringQuantity::multiple}, std::move(order));
+    previous = ScatteringLut(domain, sizes, order_quantities, std::move(order));
     orders_done = n;
     bool small = true;
     for (int c = 0; c < 3; ++c)
@@ -707,11 +767,8 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     if (orders == 0 && small) break;
     if (n == max_order) break;
     // Ground irradiance of this order, for the reflection in order n + 2.
-    std::vector<Rgb> e_n = ground_irradiance(R_g, [&](double mu, double mu_s, double nu) {
-      Rgb q[1];
-      previous.lookup(R_g, mu, mu_s, nu, false, q);
-      return q[0];
-    });
+    std::vector<Rgb> e_n =
+        ground_irradiance(R_g, [&](double mu, double mu_s, double nu) { return previous_light(R_g, mu, mu_s, nu, false); });
     e_prev2 = std::move(e_prev1);
     e_prev1 = std::move(e_n);
   }
@@ -722,12 +779,15 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   const size_t nq_in = single.quantities().size();
   std::vector<ScatteringQuantity> quantities = single.quantities();
   quantities.push_back(ScatteringQuantity::multiple);
+  if (!sum_mie.empty()) quantities.push_back(ScatteringQuantity::multiple_mie);
   const size_t nq = quantities.size();
   std::vector<float> texels(texel_count * nq * 3);
   for (size_t i = 0; i < texel_count; ++i) {
     for (size_t q = 0; q < nq_in; ++q)
       for (int c = 0; c < 3; ++c) texels[(i * nq + q) * 3 + c] = single.texels()[(i * nq_in + q) * 3 + c];
     for (int c = 0; c < 3; ++c) texels[(i * nq + nq_in) * 3 + c] = sum[i * 3 + c];
+    if (!sum_mie.empty())
+      for (int c = 0; c < 3; ++c) texels[(i * nq + nq_in + 1) * 3 + c] = sum_mie[i * 3 + c];
   }
   return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
 }

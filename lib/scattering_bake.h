@@ -79,6 +79,10 @@ class PhaseProductKernel {
   bool converged_ = false;
 };
 
+// K(nu) of PhaseProductKernel(mie, mie), from a table of 1025 samples in sin(theta / 2) built
+// once per phase function (the evaluation multiplies the multiple_mie quantity by it).
+double mie_mie_kernel(const Component& mie, double nu);
+
 // Whether the segment [0, d] of the ray passes within the twilight band of the planet's shadow:
 // through the cylinder of radius R_g + h_twilight around the sun axis, behind the terminator.
 bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d);

@@ -29,6 +29,7 @@ const char* quantity_name(ScatteringQuantity q) {
     case ScatteringQuantity::rayleigh: return "rayleigh";
     case ScatteringQuantity::mie: return "mie";
     case ScatteringQuantity::multiple: return "multiple";
+    case ScatteringQuantity::multiple_mie: return "multiple_mie";
   }
   return "?";
 }
@@ -109,9 +110,9 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
 
 void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const {
   const size_t nq = quantities_.size();
-  // Accumulated in float (the texels are float): 9 values, a single-precision exp each.
-  float acc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  const size_t nv = std::min<size_t>(nq * 3, 9);
+  // Accumulated in float (the texels are float): up to 12 values, a single-precision exp each.
+  float acc[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const size_t nv = std::min<size_t>(nq * 3, 12);
   const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   const AxisWeight ws =
       axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);

@@ -1505,5 +1505,27 @@ TEST_F(InScatterExrTest, ManifestWithoutModelledLoads) {
   EXPECT_EQ(loaded.record().optical_depth_seconds, 0.75);
 }
 
+
+// Order 2's kernel-free Mie-by-Mie light (multiple_mie) is a fourth quantity of the scattering
+// table: it round-trips with the others, after them in the file, and the manifest says what it is.
+TEST_F(InScatterExrTest, MultipleMieQuantityRoundTrips) {
+  const AtmosphereParams p = inscatter_params();
+  InScatterTables t = all_tables(p);
+  t.scattering = make_scattering(p, {ScatteringQuantity::rayleigh, ScatteringQuantity::mie, ScatteringQuantity::multiple,
+                                     ScatteringQuantity::multiple_mie});
+  const LutSet set = inscatter_set(p, std::move(t));
+  const fs::path d = dir_ / "multiple_mie";
+  write_lut_set(set, d.string());
+  const LutSet loaded = load_lut_set(d.string());
+  expect_same_tables(set, loaded, false);
+  ASSERT_EQ(loaded.scattering()->quantities().size(), 4u);
+  EXPECT_EQ(loaded.scattering()->quantities()[3], ScatteringQuantity::multiple_mie);
+  const json m = read_json(d / kManifestFile);
+  const json& s = m["luts"][1];
+  ASSERT_EQ(s["channels"].size(), 12u);
+  EXPECT_EQ(s["channels"][9]["name"], "multiple_mie.R");
+  EXPECT_NE(std::string(s["channels"][9]["meaning"]).find("without its kernel"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace atmolut

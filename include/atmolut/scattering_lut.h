@@ -13,9 +13,13 @@ namespace atmolut {
 // What a 4D table holds, per texel and colour channel:
 //   rayleigh, mie: single-scattered light of that component without its phase function (applied
 //                  per pixel, so the Mie forward peak stays sharp);
-//   multiple:      orders >= 2 (with ground-reflected light), angular dependence included.
-enum class ScatteringQuantity { rayleigh = 0, mie = 1, multiple = 2 };
-// "rayleigh", "mie", "multiple": the EXR channel prefix.
+//   multiple:      orders >= 2 (with ground-reflected light), angular dependence included, except:
+//   multiple_mie:  order 2's Mie-by-Mie light without its kernel K(nu) = int P_mie(omega . v)
+//                  P_mie(omega . s) d omega (mie_mie_kernel in lut_set.h), applied per pixel like
+//                  the single-scattering phase functions: the order-2 aureole about the sun is
+//                  too sharp for the table's sun and azimuth axes.
+enum class ScatteringQuantity { rayleigh = 0, mie = 1, multiple = 2, multiple_mie = 3 };
+// "rayleigh", "mie", "multiple", "multiple_mie": the EXR channel prefix.
 const char* quantity_name(ScatteringQuantity q);
 
 // The part of the shell and the suns a 4D table covers (design.md "scene"): radii [r_min, r_max]
