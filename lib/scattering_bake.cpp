@@ -181,11 +181,15 @@ class RayleighMoments {
 
 }  // namespace
 
-PhaseProductKernel::PhaseProductKernel(const Component& a, const Component& b) {
+PhaseProductKernel::PhaseProductKernel(const std::vector<const Component*>& factors) {
   constexpr int kMaxOrder = 2000;
-  const std::vector<double> ma = phase_moments(a, kMaxOrder), mb = phase_moments(b, kMaxOrder);
+  std::vector<double> product(kMaxOrder + 1, 1.0);
+  for (const Component* f : factors) {
+    const std::vector<double> m = phase_moments(*f, kMaxOrder);
+    for (int l = 0; l <= kMaxOrder; ++l) product[l] *= m[l];
+  }
   for (int l = 0; l <= kMaxOrder; ++l) {
-    const double c = (2.0 * l + 1.0) / (4.0 * kPi) * ma[l] * mb[l];
+    const double c = (2.0 * l + 1.0) / (4.0 * kPi) * product[l];
     coefficients_.push_back(c);
     if (l > 2 && std::abs(c) < 1e-9 * coefficients_[0]) {
       converged_ = true;
@@ -554,6 +558,11 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   const PhaseProductKernel mie_mie = p.mie ? PhaseProductKernel(*p.mie, *p.mie) : PhaseProductKernel();
   const PhaseProductKernel rayleigh_mie =
       p.mie && p.rayleigh ? PhaseProductKernel(*p.rayleigh, *p.mie) : PhaseProductKernel();
+  // Order 3's: the view's phase function against order 2's Mie-by-Mie kernel.
+  const PhaseProductKernel mie_mie_mie =
+      p.mie ? PhaseProductKernel({&*p.mie, &*p.mie, &*p.mie}) : PhaseProductKernel();
+  const PhaseProductKernel rayleigh_mie_mie =
+      p.mie && p.rayleigh ? PhaseProductKernel({&*p.rayleigh, &*p.mie, &*p.mie}) : PhaseProductKernel();
   // Order 2 keeps the Mie single scattering's phase apart when the kernels converge (g up to
   // about 0.99): see the density below.
   const bool split_mie = p.mie && mie_mie.converged();
@@ -592,6 +601,11 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         *mie_free = s.mie;
       } else if (n == 2) {
         l = single_light(r, dir.mu, mu_s, nu, dir.hits_ground);
+      } else if (mie_free && previous.quantities().size() > 1) {
+        Rgb q[2];
+        previous.lookup(r, dir.mu, mu_s, nu, dir.hits_ground, q);
+        l = q[0];
+        *mie_free = q[1];
       } else {
         l = previous_light(r, dir.mu, mu_s, nu, dir.hits_ground);
       }
@@ -625,12 +639,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       sphere_directions(r, R_g, 8, 16, false, dirs);
       // incoming[k]: the light from direction k whose angular structure the directions resolve;
       // peaked[k]: order 2's Mie single scattering without its phase function (split_mie).
-      const bool split = n == 2 && split_mie;
+      // Order 3 likewise: order 2's Mie-by-Mie light, sharp about the sun by K_mm(nu), kept apart
+      // with that kernel as its weight, and scaled by the three-fold kernel.
+      const bool split = (n == 2 || n == 3) && split_mie;
+      const PhaseProductKernel& view_mie = n == 2 ? mie_mie : mie_mie_mie;
+      const PhaseProductKernel& view_rayleigh = n == 2 ? rayleigh_mie : rayleigh_mie_mie;
       std::vector<Rgb> incoming(dirs.size()), peaked(split ? dirs.size() : 0);
       std::vector<double> sun_phase(split ? dirs.size() : 0);
       for (size_t k = 0; k < dirs.size(); ++k) {
         incoming[k] = incoming_light(r, mu_s, dirs[k], split ? &peaked[k] : nullptr);
-        if (split) sun_phase[k] = component_phase(*p.mie, sun_nu(dirs[k].mu, dirs[k].sin_theta, dirs[k].cos_phi, mu_s));
+        if (!split) continue;
+        const double nu_k = sun_nu(dirs[k].mu, dirs[k].sin_theta, dirs[k].cos_phi, mu_s);
+        sun_phase[k] = n == 2 ? component_phase(*p.mie, nu_k) : mie_mie_kernel(*p.mie, nu_k);
       }
       const Columns dens = densities_at_altitude(p, r - R_g);
       const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
@@ -673,7 +693,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           Rgb j(0.0), j_free(0.0);
           if (p.rayleigh) {
             j += sigma_r * smooth_r.mean(vx, vy, vz);
-            if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * rayleigh_mie(nu_v);
+            if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * view_rayleigh(nu_v);
           }
           if (p.mie) {
             Rgb sum_m(0.0), sum_p(0.0);
@@ -689,7 +709,11 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
               }
             }
             if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
-            if (norm_p > 0.0) j_free = sigma_m * sum_p / norm_p;
+            if (norm_p > 0.0) {
+              // Order 3's three-fold kernel is broad enough for the tables: folded in.
+              if (keep_kernel_free) j_free = sigma_m * sum_p / norm_p;
+              else j += sigma_m * sum_p / norm_p * view_mie(nu_v);
+            }
           }
           float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
           for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0));

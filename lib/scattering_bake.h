@@ -66,11 +66,13 @@ std::vector<double> phase_moments(const Component& phase, int max_order);
 // P_b(omega . s) d omega with x = v . s, by Funk-Hecke from their Legendre moments:
 // K(x) = sum_l (2l + 1) / (4 pi) p_l^a p_l^b P_l(x). The series converges like (g_a g_b)^l;
 // converged() is false past 2000 terms (g above about 0.99). For two Henyey-Greenstein
-// functions it is Henyey-Greenstein with g_a g_b.
+// functions it is Henyey-Greenstein with g_a g_b. With more factors, the kernel of a chain of
+// scatterings: K_abc is the integral of P_a against K_bc.
 class PhaseProductKernel {
  public:
   PhaseProductKernel() = default;
-  PhaseProductKernel(const Component& a, const Component& b);
+  PhaseProductKernel(const Component& a, const Component& b) : PhaseProductKernel(std::vector<const Component*>{&a, &b}) {}
+  explicit PhaseProductKernel(const std::vector<const Component*>& factors);
   bool converged() const { return converged_; }
   double operator()(double x) const;
 

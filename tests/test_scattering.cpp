@@ -350,6 +350,12 @@ TEST(PhaseProductKernel, HenyeyGreensteinPairIsHenyeyGreensteinOfTheProduct) {
   ASSERT_TRUE(k.converged());
   for (double x : {-1.0, -0.5, 0.0, 0.5, 0.9, 0.99, 1.0})
     EXPECT_NEAR(k(x), henyey_greenstein_phase(x, 0.35), 1e-8 * henyey_greenstein_phase(x, 0.35)) << "x " << x;
+  // A chain of three: Henyey-Greenstein with the product of the three g.
+  Component c = a;
+  c.g = 0.6;
+  const detail::PhaseProductKernel k3({&a, &b, &c});
+  for (double x : {-1.0, 0.0, 0.9, 1.0})
+    EXPECT_NEAR(k3(x), henyey_greenstein_phase(x, 0.21), 1e-8 * henyey_greenstein_phase(x, 0.21)) << "x " << x;
   // g near 1 is a delta function the series cannot follow: the bake then keeps the old rule.
   a.g = b.g = 0.999;
   EXPECT_FALSE(detail::PhaseProductKernel(a, b).converged());
