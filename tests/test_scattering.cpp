@@ -14,6 +14,7 @@
 #include <atmolut/reference.h>
 
 #include "hard_cases.h"
+#include "test_scenes.h"
 #include "quadrature.h"
 #include "scattering_bake.h"  // internal: the irradiance quadrature on a synthetic table, the phase kernel
 
@@ -269,6 +270,38 @@ TEST(InScatter, HardCasesStayFiniteAndNonNegative) {
           }
         }
     }
+}
+
+// The same through the extreme atmospheres of test_scenes.h (Mie g of 0 and 0.999, where the
+// orders' Mie product kernel does not converge and the bake keeps the plain rule; vertical
+// optical depth 1e4; scale heights of 1 m and 1e6 m; a 1 m shell; a 1e9 m planet), exact
+// multiple scattering with small tables.
+TEST(InScatter, ExtremeAtmospheresStayFiniteAndNonNegative) {
+  for (AtmosphereParams p : test::extreme_atmospheres()) {
+    p.scene.multiple_scattering = MultipleScattering::exact;
+    p.scene.orders = 3;
+    p.luts.transmittance_mu = 64;
+    p.luts.transmittance_r = 32;
+    // The orders run on at most 4x these (8 x 16 x 64 x 16): a second a bake.
+    p.luts.scattering_nu = 2;
+    p.luts.scattering_mu_s = 4;
+    p.luts.scattering_mu = 16;
+    p.luts.scattering_r = 4;
+    const LutSet luts = bake(p);
+    const std::string what = "g " + std::to_string(p.mie->g) + ", R_g " + std::to_string(p.bottom_radius) +
+                             ", thickness " + std::to_string(p.thickness());
+    for (const auto& c : test::hard_cases(p)) {
+      const RadianceTransmittance v = luts.sky(c.ray);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_TRUE(std::isfinite(v.radiance[k]) && v.radiance[k] >= 0.0) << what << ": " << c.name;
+        ASSERT_TRUE(v.transmittance[k] >= 0.0 && v.transmittance[k] <= 1.0) << what << ": " << c.name;
+      }
+    }
+    for (double mu_s : {-0.3, 0.0, 0.5, 1.0}) {
+      const Rgb sky = luts.sky_irradiance(p.bottom_radius, mu_s);
+      for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(sky[k]) && sky[k] >= 0.0) << what;
+    }
+  }
 }
 
 // A scene bakes only what it declares.
