@@ -96,7 +96,7 @@ bool LutSet::uses_direct_single(const AirSegment& seg) const {
   const double r = clamp_radius(seg.r, R_g, R_t);
   const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
   if (seg.length < full * (1.0 - 1e-9)) return true;
-  return detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, full);
+  return detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, full);
 }
 
 RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include_multiple) const {
@@ -111,7 +111,7 @@ RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include
                                                          : transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
   if (!tables_.scattering) return out;
   if (d >= full * (1.0 - 1e-9)) {
-    if (detail::near_shadow(params_, r, seg.mu, seg.mu_s, seg.nu, d)) {
+    if (detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, d)) {
       // Twilight: the table's single scattering is replaced by a direct integration.
       Rgb l = integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
       if (include_multiple) l += table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground);

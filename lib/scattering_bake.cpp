@@ -272,29 +272,18 @@ double mie_mie_kernel(const Component& mie, double nu) {
   return last->k[i0] * (1.0 - w) + last->k[i0 + 1] * w;
 }
 
-bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d) {
-  // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) anywhere on
-  // the segment, or the segment passing through the cylinder of radius R_g + half the shell's
-  // thickness behind the terminator. There a 4D table cannot follow the light: it falls by
-  // decades as the sun sets and the shadow's edge sweeps along the ray.
+bool near_shadow(double r, double mu, double mu_s, double nu, double d) {
+  // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) at the start,
+  // the end or the closest approach of the segment. There a 4D table cannot follow the light: it
+  // falls by decades as the sun sets and the shadow's edge sweeps along the ray. (Any point
+  // behind the terminator is inside: r mu_s + t nu, the sun's height times r_t, is linear in t,
+  // so it is negative somewhere on the segment only if it is at an end. The cylinder test this
+  // used to make as well could never decide.)
   constexpr double kMuSTwilight = 0.15;
-  const double radius = params.bottom_radius + 0.5 * params.thickness();
-  {
-    double min_mu_s = mu_s;
-    const double r_d = radius_at(r, mu, d);
-    min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, d, r_d));
-    const double t_c = -r * mu;
-    if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
-    if (min_mu_s < kMuSTwilight) return true;
-  }
-  // The start inside the band?
-  if (mu_s < 0.0 && r * r * (1.0 - mu_s) * (1.0 + mu_s) < radius * radius) return true;
-  thread_local std::vector<double> crossings;
-  crossings.clear();
-  add_shadow_crossings(radius, r, mu, mu_s, nu, d, crossings);
-  for (double t : crossings)
-    if (r * mu_s + t * nu < 0.0) return true;
-  return false;
+  double min_mu_s = std::min(mu_s, mu_s_at(r, mu_s, nu, d, radius_at(r, mu, d)));
+  const double t_c = -r * mu;
+  if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
+  return min_mu_s < kMuSTwilight;
 }
 
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
@@ -540,7 +529,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   const int single_mie = single.quantity_index(ScatteringQuantity::mie);
   auto single_parts = [&](double r, double mu, double mu_s, double nu, bool hits) {
     const double d = distance_to_nearest_boundary(r, mu, R_g, R_t, hits);
-    if (near_shadow(p, r, mu, mu_s, nu, d)) return phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
+    if (near_shadow(r, mu, mu_s, nu, d)) return phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
     Rgb q[3];
     single.lookup(r, mu, mu_s, nu, hits, q);
     PhaseFreeSingle s;

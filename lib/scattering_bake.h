@@ -85,9 +85,9 @@ class PhaseProductKernel {
 // once per phase function (the evaluation multiplies the multiple_mie quantity by it).
 double mie_mie_kernel(const Component& mie, double nu);
 
-// Whether the segment [0, d] of the ray passes within the twilight band of the planet's shadow:
-// through the cylinder of radius R_g + h_twilight around the sun axis, behind the terminator.
-bool near_shadow(const AtmosphereParams& params, double r, double mu, double mu_s, double nu, double d);
+// Whether the segment [0, d] of the ray passes within the twilight band: the sun's cosine below
+// 0.15 at its start, end or closest approach (every point behind the terminator is inside).
+bool near_shadow(double r, double mu, double mu_s, double nu, double d);
 
 // Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
