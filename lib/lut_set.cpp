@@ -75,11 +75,7 @@ namespace {
 // sources: single scattering exactly (lit pieces only), multiple scattering from the transfer
 // table (sigma_s Psi_ms), or none.
 Rgb integrate_single(const LutSet& luts, double r, double mu, double mu_s, double nu, double d, bool hits) {
-  const AtmosphereParams& p = luts.params();
-  const detail::PhaseFreeSingle single = detail::phase_free_single_scattering(luts, r, mu, mu_s, nu, d, hits);
-  Rgb out = single.rayleigh * rayleigh_phase(nu);
-  if (p.mie) out += single.mie * component_phase(*p.mie, nu);
-  return out;
+  return detail::with_phase_functions(luts.params(), detail::phase_free_single_scattering(luts, r, mu, mu_s, nu, d, hits), nu);
 }
 
 Rgb integrate_sources(const LutSet& luts, double r, double mu, double mu_s, double nu, double d, bool hits) {

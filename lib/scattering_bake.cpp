@@ -286,6 +286,13 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d) {
   return min_mu_s < kMuSTwilight;
 }
 
+Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& single, double nu) {
+  Rgb out(0.0);
+  if (params.rayleigh) out += single.rayleigh * rayleigh_phase(nu);
+  if (params.mie) out += single.mie * component_phase(*params.mie, nu);
+  return out;
+}
+
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
                    double nu, bool ray_hits_ground) {
   Rgb q[4];
@@ -538,11 +545,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     return s;
   };
   auto single_light = [&](double r, double mu, double mu_s, double nu, bool hits) {
-    const PhaseFreeSingle s = single_parts(r, mu, mu_s, nu, hits);
-    Rgb l(0.0);
-    if (p.rayleigh) l += s.rayleigh * rayleigh_phase(nu);
-    if (p.mie) l += s.mie * component_phase(*p.mie, nu);
-    return l;
+    return with_phase_functions(p, single_parts(r, mu, mu_s, nu, hits), nu);
   };
   const PhaseProductKernel mie_mie = p.mie ? PhaseProductKernel(*p.mie, *p.mie) : PhaseProductKernel();
   const PhaseProductKernel rayleigh_mie =

@@ -17,6 +17,8 @@ namespace atmolut::detail {
 struct PhaseFreeSingle {
   Rgb rayleigh{0.0}, mie{0.0};
 };
+// The light itself: each component times its phase function at nu.
+Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& single, double nu);
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
                                              bool ray_hits_ground, bool share_at_kinks = false);
 

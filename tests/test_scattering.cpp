@@ -238,6 +238,18 @@ TEST(SkyIrradiance, LutAgainstReference) {
   std::printf("sky irradiance: p50 %.3e max %.3e\n", e.p50, e.max);
 }
 
+// Small tables for the finiteness tests: 3 orders, 64 x 32 optical depth, 2 nu texels.
+static AtmosphereParams with_small_tables(AtmosphereParams p, int mu_s, int mu, int r) {
+  p.scene.orders = 3;
+  p.luts.transmittance_mu = 64;
+  p.luts.transmittance_r = 32;
+  p.luts.scattering_nu = 2;
+  p.luts.scattering_mu_s = mu_s;
+  p.luts.scattering_mu = mu;
+  p.luts.scattering_r = r;
+  return p;
+}
+
 // Every hard case through every public evaluation function: finite, non-negative,
 // transmittance in [0, 1]; each preset, each multiple-scattering mode, small tables.
 TEST(InScatter, HardCasesStayFiniteAndNonNegative) {
@@ -245,14 +257,7 @@ TEST(InScatter, HardCasesStayFiniteAndNonNegative) {
     for (MultipleScattering mode : {MultipleScattering::none, MultipleScattering::fast, MultipleScattering::exact}) {
       AtmosphereParams p = preset(name);
       p.scene.multiple_scattering = mode;
-      p.scene.orders = 3;
-      p.luts.transmittance_mu = 64;
-      p.luts.transmittance_r = 32;
-      p.luts.scattering_nu = 2;
-      p.luts.scattering_mu_s = 8;
-      p.luts.scattering_mu = 32;
-      p.luts.scattering_r = 8;
-      const LutSet luts = bake(p);
+      const LutSet luts = bake(with_small_tables(p, 8, 32, 8));
       for (const auto& c : test::hard_cases(p)) {
         const RadianceTransmittance v = luts.sky(c.ray);
         for (int k = 0; k < 3; ++k) {
@@ -279,15 +284,8 @@ TEST(InScatter, HardCasesStayFiniteAndNonNegative) {
 TEST(InScatter, ExtremeAtmospheresStayFiniteAndNonNegative) {
   for (AtmosphereParams p : test::extreme_atmospheres()) {
     p.scene.multiple_scattering = MultipleScattering::exact;
-    p.scene.orders = 3;
-    p.luts.transmittance_mu = 64;
-    p.luts.transmittance_r = 32;
     // The orders run on at most 4x these (8 x 16 x 64 x 16): a second a bake.
-    p.luts.scattering_nu = 2;
-    p.luts.scattering_mu_s = 4;
-    p.luts.scattering_mu = 16;
-    p.luts.scattering_r = 4;
-    const LutSet luts = bake(p);
+    const LutSet luts = bake(with_small_tables(p, 4, 16, 4));
     const std::string what = "g " + std::to_string(p.mie->g) + ", R_g " + std::to_string(p.bottom_radius) +
                              ", thickness " + std::to_string(p.thickness());
     for (const auto& c : test::hard_cases(p)) {
