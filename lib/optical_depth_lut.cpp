@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
 #include "atmolut/parametrization.h"
+#include "fast_exp.h"
 #include "parallel.h"
 #include "quadrature.h"
 #include "ray_partition.h"
@@ -23,6 +25,9 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
       texels_(std::move(texels)) {
   shell_h_ = std::sqrt((top_radius_ - bottom_radius_) * (top_radius_ + bottom_radius_));
   if (mu_texels_ < 2 || r_texels_ < 2) throw Error("optical-depth LUT: each axis needs at least 2 texels");
+  if (channels_.size() > size_t(kComponentCount))
+    throw Error("optical-depth LUT: " + std::to_string(channels_.size()) + " channels, at most one per component (" +
+                std::to_string(kComponentCount) + ")");
   if (texels_.size() != size_t(mu_texels_) * r_texels_ * channels_.size())
     throw Error("optical-depth LUT: " + std::to_string(texels_.size()) + " values for " +
                 std::to_string(mu_texels_) + " x " + std::to_string(r_texels_) + " texels x " +
@@ -32,6 +37,7 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
   // same cache line as the others and blends that corner linearly instead.
   for (size_t i = 0; i < texels_.size(); ++i)
     log_texels_[i] = texels_[i] > 0.0f ? std::log(texels_[i]) : -std::numeric_limits<float>::infinity();
+  log_texels_.resize(texels_.size() + 4, 0.0f);  // padding for the lookup's four-wide loads
 }
 
 OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
@@ -67,17 +73,32 @@ Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
   // is 0 (-inf here) the blend falls back to linear. Single precision: the texels are floats.
   const float gx = static_cast<float>(fx), gy = static_cast<float>(fy);
   constexpr float kZero = -std::numeric_limits<float>::infinity();
-  for (size_t c = 0; c < nc; ++c) {
-    if (l00[c] > kZero && l01[c] > kZero && l10[c] > kZero && l11[c] > kZero) {
-      const float row0 = l00[c] + (l01[c] - l00[c]) * gx;
-      const float row1 = l10[c] + (l11[c] - l10[c]) * gx;
-      out[channels_[c]] = std::exp(row0 + (row1 - row0) * gy);
+  float lowest = 0.0f;  // the smallest log of the four corners over all channels, without branches
+  for (size_t c = 0; c < nc; ++c) lowest = std::min({lowest, l00[c], l01[c], l10[c], l11[c]});
+  if (lowest > kZero) {
+    // All channels at once, four wide: the loads run past the texel's channels into the next
+    // texel (or the padding), and those lanes are dropped.
+    detail::Float4 a, b, c, d;
+    std::memcpy(&a, l00, sizeof a);
+    std::memcpy(&b, l01, sizeof b);
+    std::memcpy(&c, l10, sizeof c);
+    std::memcpy(&d, l11, sizeof d);
+    const detail::Float4 row0 = a + gx * (b - a), row1 = c + gx * (d - c);
+    const detail::Float4 columns = detail::exp4(row0 + gy * (row1 - row0));
+    for (size_t k = 0; k < nc; ++k) out[channels_[k]] = columns[static_cast<int>(k)];
+    return out;
+  }
+  for (size_t k = 0; k < nc; ++k) {
+    if (l00[k] > kZero && l01[k] > kZero && l10[k] > kZero && l11[k] > kZero) {
+      const float row0 = l00[k] + (l01[k] - l00[k]) * gx;
+      const float row1 = l10[k] + (l11[k] - l10[k]) * gx;
+      out[channels_[k]] = std::exp(row0 + (row1 - row0) * gy);
       continue;
     }
-    const float t00 = std::exp(l00[c]), t01 = std::exp(l01[c]), t10 = std::exp(l10[c]), t11 = std::exp(l11[c]);
+    const float t00 = std::exp(l00[k]), t01 = std::exp(l01[k]), t10 = std::exp(l10[k]), t11 = std::exp(l11[k]);
     const float row0 = t00 + (t01 - t00) * gx;
     const float row1 = t10 + (t11 - t10) * gx;
-    out[channels_[c]] = row0 + (row1 - row0) * gy;
+    out[channels_[k]] = row0 + (row1 - row0) * gy;
   }
   return out;
 }

@@ -59,10 +59,12 @@ double rho_of(double bottom_radius, double r) { return safe_sqrt((r - bottom_rad
 }  // namespace
 
 double scattering_x_r(const ScatteringDomain& domain, double r) {
-  const double rho_min = rho_of(domain.bottom_radius, domain.r_min);
-  const double rho_max = rho_of(domain.bottom_radius, domain.r_max);
+  return scattering_x_r_from_rho(rho_of(domain.bottom_radius, clamp_radius(r, domain.r_min, domain.r_max)),
+                                 rho_of(domain.bottom_radius, domain.r_min), rho_of(domain.bottom_radius, domain.r_max));
+}
+
+double scattering_x_r_from_rho(double rho, double rho_min, double rho_max) {
   if (!(rho_max > rho_min)) return 0.0;
-  const double rho = rho_of(domain.bottom_radius, clamp_radius(r, domain.r_min, domain.r_max));
   return std::clamp((rho - rho_min) / (rho_max - rho_min), 0.0, 1.0);
 }
 
@@ -77,12 +79,18 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
                            int mu_texels) {
   r = clamp_radius(r, bottom_radius, top_radius);
   mu = clamp_cosine(mu);
-  const double H = shell_h(bottom_radius, top_radius);
   const double rho = rho_of(bottom_radius, r);
+  const double d = ray_hits_ground ? distance_to_bottom_boundary(r, std::min(mu, horizon_mu(r, bottom_radius)), bottom_radius)
+                                   : distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
+  return scattering_mu_index_from_distance(bottom_radius, top_radius, r, rho, shell_h(bottom_radius, top_radius), d,
+                                           ray_hits_ground, mu_texels);
+}
+
+double scattering_mu_index_from_distance(double bottom_radius, double top_radius, double r, double rho, double H,
+                                         double d, bool ray_hits_ground, int mu_texels) {
   const double half_last = mu_texels / 2 - 1;
   if (ray_hits_ground) {
     // Distance to the ground, from r - R_g (straight down) to rho (the horizon).
-    const double d = distance_to_bottom_boundary(r, std::min(mu, horizon_mu(r, bottom_radius)), bottom_radius);
     const double d_min = r - bottom_radius, d_max = rho;
     const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
     // sqrt, as for the sky half: near the nadir d - d_min grows with the square of the angle
@@ -90,7 +98,7 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
     // orders of scattering lost 16 % of the light they send up in a plane-parallel atmosphere).
     return half_last * (1.0 - std::sqrt(x));
   }
-  const double d = distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
+  // Distance to the top, from R_t - r (straight up) to rho + H (the horizon).
   const double d_min = top_radius - r, d_max = rho + H;
   const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
   // sqrt: near the zenith d - d_min grows with the square of the angle, so a linear map gave

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <glm/exponential.hpp>
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
 #include "atmolut/parametrization.h"
+#include "fast_exp.h"
 
 namespace atmolut {
 
@@ -54,8 +56,14 @@ ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std
   const size_t expected = size_t(width()) * height() * quantities_.size() * 3;
   if (texels_.size() != expected)
     throw Error("scattering LUT: " + std::to_string(texels_.size()) + " values, expected " + std::to_string(expected));
+  if (quantities_.empty() || quantities_.size() > 4) throw Error("scattering LUT: 1 to 4 quantities");
   log_texels_ = floored_logs(texels_, quantities_.size() * 3);
+  log_texels_.resize(log_texels_.size() + 4, 0.0f);  // padding for the lookup's four-wide loads
   mu_s_a_min_ = scattering_mu_s_a(domain_.bottom_radius, domain_.top_radius, domain_.mu_s_min);
+  const double R_g = domain_.bottom_radius;
+  rho_min_ = safe_sqrt((domain_.r_min - R_g) * (domain_.r_min + R_g));
+  rho_max_ = safe_sqrt((domain_.r_max - R_g) * (domain_.r_max + R_g));
+  shell_h_ = safe_sqrt((domain_.top_radius - R_g) * (domain_.top_radius + R_g));
 }
 
 int ScatteringLut::quantity_index(ScatteringQuantity q) const {
@@ -84,23 +92,24 @@ ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool r
   // how many rows were clamped); the geometry of mu is taken at that radius too, so a ray never
   // changes halves.
   r = clamp_radius(r, domain_.r_min, domain_.r_max);
-  const AxisWeight wr = axis_weight(scattering_x_r(domain_, r) * (sizes_.r - 1), 0, sizes_.r - 1);
-  const int half = sizes_.mu / 2;
-  const double mu_index = scattering_mu_index(R_g, R_t, r, mu, ray_hits_ground, sizes_.mu);
-  const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
+  const double rho = safe_sqrt((r - R_g) * (r + R_g));
+  const AxisWeight wr = axis_weight(scattering_x_r_from_rho(rho, rho_min_, rho_max_) * (sizes_.r - 1), 0, sizes_.r - 1);
+  // The ray's mu clamped to its half at the horizon, and its distance to the boundary it reaches:
+  // both the mu axis and the length factor take them.
   RayWeights out;
+  const double mu_h = r > R_g ? -rho / r : 0.0;  // horizon_mu from rho
+  out.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
+  const double d = ray_hits_ground ? distance_to_bottom_boundary(r, out.mu, R_g) : distance_to_top_boundary(r, out.mu, R_t);
+  const int half = sizes_.mu / 2;
+  const double mu_index = scattering_mu_index_from_distance(R_g, R_t, r, rho, shell_h_, d, ray_hits_ground, sizes_.mu);
+  const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
   out.r0 = wr.i0;
   out.r1 = wr.i1;
   out.wr = static_cast<float>(wr.w);
   out.mu0 = wm.i0;
   out.mu1 = wm.i1;
   out.wmu = static_cast<float>(wm.w);
-  const double mu_h = horizon_mu(r, R_g);
-  out.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
-  if (normalized_) {
-    const double d = ray_hits_ground ? distance_to_bottom_boundary(r, out.mu, R_g) : distance_to_top_boundary(r, out.mu, R_t);
-    out.factor = ray_length_factor(R_g, R_t, d);
-  }
+  if (normalized_) out.factor = ray_length_factor(R_g, R_t, d);
   return out;
 }
 
@@ -108,39 +117,64 @@ void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray
   lookup(ray_weights(r, mu, ray_hits_ground), mu_s, nu, out);
 }
 
+namespace {
+// The 16-texel blend in log space of NV values per texel (3 per quantity), four at a time: the
+// loads run up to 3 values past a texel's own (into the next texel, or the table's padding) and
+// those lanes are dropped. The two mu_s neighbours of each (r, mu, nu) corner are `ds` values
+// apart; corners of zero weight (an axis exactly on a texel, a one-altitude table) are skipped.
+template <int NV>
+void blend_logs(const float* logs, const size_t (&corner)[8], const float (&weight)[8], size_t ds, float f_s1,
+                detail::Float4* acc) {
+  constexpr int kVectors = (NV + 3) / 4;
+  const float f_s0 = 1.0f - f_s1;
+  for (int j = 0; j < 8; ++j) {
+    if (weight[j] == 0.0f) continue;
+    const float* t = logs + corner[j];
+    const float w0 = weight[j] * f_s0, w1 = weight[j] * f_s1;
+    for (int v = 0; v < kVectors; ++v) {
+      detail::Float4 a, b;
+      std::memcpy(&a, t + 4 * v, sizeof a);
+      std::memcpy(&b, t + ds + 4 * v, sizeof b);
+      acc[v] += w0 * a + w1 * b;
+    }
+  }
+}
+}  // namespace
+
 void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const {
-  const size_t nq = quantities_.size();
-  // Accumulated in float (the texels are float): up to 12 values, a single-precision exp each.
-  float acc[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  const size_t nv = std::min<size_t>(nq * 3, 12);
+  const size_t nq = quantities_.size(), stride = nq * 3;
   const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   const AxisWeight ws =
       axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
   const AxisWeight wn = axis_weight(scattering_x_nu(ray.mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
+  // The 8 (r, mu, nu) corners: offset of their lower mu_s texel, and weight.
+  size_t corner[8];
+  float weight[8];
+  const float fn1 = static_cast<float>(wn.w);
   const int w = width();
-  for (int a = 0; a < 2; ++a) {
-    const float fa = a ? ray.wr : 1.0f - ray.wr;
-    if (fa == 0.0f) continue;
-    const int ri = a ? ray.r1 : ray.r0;
-    for (int b = 0; b < 2; ++b) {
-      const float fb = fa * (b ? ray.wmu : 1.0f - ray.wmu);
-      if (fb == 0.0f) continue;
-      const size_t row = size_t(ri * sizes_.mu + (b ? ray.mu1 : ray.mu0)) * w;
-      for (int c = 0; c < 2; ++c) {
-        const float fc = fb * static_cast<float>(c ? wn.w : 1.0 - wn.w);
-        if (fc == 0.0f) continue;
-        const int col0 = (c ? wn.i1 : wn.i0) * sizes_.mu_s;
-        for (int e = 0; e < 2; ++e) {
-          const float f = fc * static_cast<float>(e ? ws.w : 1.0 - ws.w);
-          if (f == 0.0f) continue;
-          const float* t = &log_texels_[(row + col0 + (e ? ws.i1 : ws.i0)) * nq * 3];
-          for (size_t k = 0; k < nv; ++k) acc[k] += f * t[k];
-        }
-      }
-    }
+  for (int j = 0; j < 8; ++j) {
+    const bool a = j & 4, b = j & 2, c = j & 1;
+    const size_t texel = size_t((a ? ray.r1 : ray.r0) * sizes_.mu + (b ? ray.mu1 : ray.mu0)) * w +
+                         size_t(c ? wn.i1 : wn.i0) * sizes_.mu_s + ws.i0;
+    corner[j] = texel * stride;
+    weight[j] = (a ? ray.wr : 1.0f - ray.wr) * (b ? ray.wmu : 1.0f - ray.wmu) * (c ? fn1 : 1.0f - fn1);
   }
-  for (size_t q = 0; q < nq; ++q)
-    out[q] = Rgb(std::exp(acc[3 * q]), std::exp(acc[3 * q + 1]), std::exp(acc[3 * q + 2])) * ray.factor;
+  const size_t ds = size_t(ws.i1 - ws.i0) * stride;
+  const float fs1 = static_cast<float>(ws.w);
+  // Accumulated in float (the texels are float): up to 4 quantities, 12 values.
+  detail::Float4 acc[3] = {};
+  switch (stride) {
+    case 3: blend_logs<3>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
+    case 6: blend_logs<6>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
+    case 9: blend_logs<9>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
+    default: blend_logs<12>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
+  }
+  float values[12];
+  for (size_t v = 0; v < (stride + 3) / 4; ++v) {
+    const detail::Float4 e = detail::exp4(acc[v]);
+    for (int i = 0; i < 4; ++i) values[4 * v + i] = e[i];
+  }
+  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(values[3 * q], values[3 * q + 1], values[3 * q + 2]) * ray.factor;
 }
 
 SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {
@@ -155,12 +189,13 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s) const {
   const float* a1 = &log_texels_[(size_t(wy.i0) * mu_s_texels_ + wx.i1) * 3];
   const float* b0 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i0) * 3];
   const float* b1 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i1) * 3];
-  Rgb out;
+  float v[3];
   for (int c = 0; c < 3; ++c) {
     const float row0 = a0[c] + (a1[c] - a0[c]) * fx, row1 = b0[c] + (b1[c] - b0[c]) * fx;
-    out[c] = std::exp(row0 + (row1 - row0) * wy.w);
+    v[c] = row0 + (row1 - row0) * wy.w;
   }
-  return out;
+  const detail::Float4 e = detail::exp4(detail::Float4{v[0], v[1], v[2], 0.0f});
+  return Rgb(e[0], e[1], e[2]);
 }
 
 Rgb SunAngleTable::lookup(double r, double mu_s) const { return lookup(radius_weights(r), mu_s); }

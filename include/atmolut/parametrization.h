@@ -38,6 +38,8 @@ struct ScatteringDomain;
 //    radii (0 when the table covers one altitude).
 double scattering_x_r(const ScatteringDomain& domain, double r);
 double scattering_r_from_x(const ScatteringDomain& domain, double x_r);
+// The same from rho and the domain's rho at r_min and r_max (a table keeps those).
+double scattering_x_r_from_rho(double rho, double rho_min, double rho_max);
 // mu: as a texel-index position in [0, n_mu - 1]. Rays that hit the ground use the lower half
 //    [0, n_mu/2 - 1] (index n_mu/2 - 1 straight down, 0 at the horizon), by the square root of
 //    the distance to the ground's position in [r - R_g, rho]; rays that reach the top use the
@@ -48,6 +50,11 @@ double scattering_r_from_x(const ScatteringDomain& domain, double x_r);
 //    filtering never crosses the horizon.
 double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
                            int mu_texels);
+// The same from what a lookup has at hand: r (clamped to the shell), rho = sqrt(r^2 - R_g^2),
+// H = sqrt(R_t^2 - R_g^2) and d, the distance to the boundary the ray reaches with mu clamped
+// to its half at the horizon.
+double scattering_mu_index_from_distance(double bottom_radius, double top_radius, double r, double rho, double H,
+                                         double d, bool ray_hits_ground, int mu_texels);
 // The inverse for a texel-index position inside one half; sets ray_hits_ground from the half.
 double scattering_mu_from_index(double bottom_radius, double top_radius, double r, double mu_index, int mu_texels,
                                 bool& ray_hits_ground);

@@ -86,6 +86,7 @@ class ScatteringLut {
   std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
   bool normalized_ = true;
   double mu_s_a_min_ = 1.0;  // scattering_mu_s_a(mu_s_min), kept: a lookup would take two square roots for it
+  double rho_min_ = 0.0, rho_max_ = 0.0, shell_h_ = 0.0;  // rho at r_min and r_max, and H: square roots kept
 };
 
 // What a 2D table over (r, mu_s) holds.
