@@ -20,22 +20,18 @@ namespace atmolut {
 LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables)
     : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {}
 
-namespace {
-// exp(-optical depth) of looked-up columns in float, three at once (fast_exp.h): the columns are
-// float texels, and libm's double exp was a tenth of a sky pixel. 0 past float's range (1.6e-38).
-Rgb lut_transmittance(const Extinction& extinction, const Columns& columns) {
-  const Rgb tau = glm::min(extinction.optical_depth(columns), Rgb(1e4));
+Rgb LutSet::transmittance_of(const Columns& columns) const {
+  const Rgb tau = glm::min(extinction_.optical_depth(columns), Rgb(1e4));
   const detail::Float4 t = detail::exp4(detail::Float4{-float(tau.r), -float(tau.g), -float(tau.b), 0.0f});
   return Rgb(t[0], t[1], t[2]);
 }
-}  // namespace
 
 Rgb LutSet::transmittance_to_top(double r, double mu) const {
-  return lut_transmittance(extinction_, optical_depth_.column_to_top(r, mu));
+  return transmittance_of(optical_depth_.column_to_top(r, mu));
 }
 
 Rgb LutSet::transmittance_along(double r, double mu, double d, bool ray_hits_ground) const {
-  return lut_transmittance(extinction_, optical_depth_.column_along(r, mu, d, ray_hits_ground));
+  return transmittance_of(optical_depth_.column_along(r, mu, d, ray_hits_ground));
 }
 
 Rgb LutSet::transmittance_to_point_sun(double r, double mu_s) const {

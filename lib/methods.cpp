@@ -59,12 +59,12 @@ RadianceTransmittance raymarch_single_scattering(const LutSet& luts, const AirSe
     const double mu_s_t = mu_s_at(seg.r, seg.mu_s, seg.nu, t, r_t);
     const Rgb to_sun = luts.transmittance_to_point_sun(r_t, mu_s_t);
     if (to_sun == Rgb(0.0)) continue;
-    const Rgb to_camera = luts.extinction().transmittance(od.column_along_from(start, seg.r, seg.mu, t, seg.ray_hits_ground));
+    const Rgb to_camera = luts.transmittance_of(od.column_along_from(start, seg.r, seg.mu, t, seg.ray_hits_ground));
     sum += scattering.at(densities_at_altitude(params, r_t - params.bottom_radius)) * to_camera * to_sun;
   }
   out.radiance = sum * dt * params.solar_irradiance;
   out.transmittance =
-      luts.extinction().transmittance(od.column_along_from(start, seg.r, seg.mu, seg.length, seg.ray_hits_ground));
+      luts.transmittance_of(od.column_along_from(start, seg.r, seg.mu, seg.length, seg.ray_hits_ground));
   return out;
 }
 

@@ -118,7 +118,7 @@ void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hit
     const double r_t = radius_at(r, mu, n.t);
     out.push_back({n.t, n.weight, r_t,
                    scattering_coefficient(p, densities_at_altitude(p, r_t - p.bottom_radius)),
-                   base.extinction().transmittance(od.column_along_from(start, r, mu, n.t, hits))});
+                   base.transmittance_of(od.column_along_from(start, r, mu, n.t, hits))});
   }
 }
 
@@ -339,7 +339,7 @@ PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, doubl
       const double mu_s_t = mu_s_at(r, mu_s, nu, n.t, r_t);
       if (ray_intersects_ground(r_c, mu_s_t, R_g)) continue;
       const Columns path = od.column_to_top(r_c, mu_s_t) + od.column_along_from(start, r, mu, n.t, ray_hits_ground);
-      const Rgb t = base.extinction().transmittance(path) * n.weight;
+      const Rgb t = base.transmittance_of(path) * n.weight;
       const Columns dens = densities_at_altitude(p, r_t - R_g);
       sr += t * dens[ComponentId::rayleigh];
       sm += t * dens[ComponentId::mie];
@@ -434,7 +434,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       to_start[k] = od.column_along_from(start, row.r, row.mu, nodes[k].t, row.hits_ground);
       dens[k] = densities_at_altitude(p, r_t[k] - R_g);
       sigma_s[k] = scattering_coefficient(p, dens[k]);
-      t_start[k] = base.extinction().transmittance(to_start[k]);
+      t_start[k] = base.transmittance_of(to_start[k]);
       if (multiple.transfer) transfer_r[k] = multiple.transfer->radius_weights(r_t[k]);
       od_rows[k] = od.radius_row(r_t[k]);
     }
@@ -459,7 +459,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
           for (size_t k = 0; k < nodes.size(); ++k) {
             const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
             if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
-            const Rgb t = base.extinction().transmittance(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]) * nodes[k].weight;
+            const Rgb t = base.transmittance_of(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]) * nodes[k].weight;
             sr += t * dens[k][ComponentId::rayleigh];
             sm += t * dens[k][ComponentId::mie];
           }

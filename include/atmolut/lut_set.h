@@ -27,6 +27,10 @@ class LutSet {
   const AtmosphereParams& params() const { return params_; }
   const OpticalDepthLut& optical_depth() const { return optical_depth_; }
   const Extinction& extinction() const { return extinction_; }
+  // exp(-optical depth) of columns looked up in the optical-depth table, in single precision like
+  // its texels (four at once, lib/fast_exp.h): what every transmittance of the evaluation and the
+  // bakes goes through. 0 below 1.6e-38.
+  Rgb transmittance_of(const Columns& columns) const;
   const std::optional<ScatteringLut>& scattering() const { return tables_.scattering; }
   const std::optional<SunAngleTable>& irradiance() const { return tables_.irradiance; }
   const std::optional<SunAngleTable>& multiple_transfer() const { return tables_.multiple_transfer; }
