@@ -15,11 +15,11 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 
 // exp of each lane. Relative error below 3e-7 (a few float ulps) for x in [-87, 88]; exactly 0
 // below -87 (float's normal range ends at 1.2e-38) and for -inf; 88 and above give exp(88) =
-// 1.65e38, never inf. A NaN lane gives an unspecified value (the callers drop such lanes).
+// 1.65e38, never inf; NaN gives 0 (the callers' dropped lanes may hold NaN).
 inline Float4 exp4(Float4 x) {
   constexpr float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f;
   constexpr float kRound = 12582912.0f;  // 1.5 * 2^23: adding and subtracting it rounds to an integer
-  const Int4 under = x < -87.0f;         // lanes of all ones where true
+  const Int4 under = ~(x >= -87.0f);     // lanes of all ones where true; NaN lanes count as under
   const Int4 over = x > 88.0f;
   Float4 v = (Float4)(((Int4)x & ~(under | over)) | ((Int4)(Float4{} + 88.0f) & over));
   // Cody-Waite: v = k ln2 + r, |r| <= ln2 / 2, with ln2 split so k ln2_hi is exact in float.
@@ -44,7 +44,7 @@ struct Float4 {
   float operator[](int i) const { return v[i]; }
 };
 inline Float4 exp4(Float4 x) {
-  for (float& v : x.v) v = v < -87.0f ? 0.0f : std::exp(v < 88.0f ? v : 88.0f);
+  for (float& v : x.v) v = !(v >= -87.0f) ? 0.0f : std::exp(v < 88.0f ? v : 88.0f);
   return x;
 }
 inline Float4 operator+(Float4 a, Float4 b) {

@@ -107,7 +107,8 @@ TEST(OpticalDepthLut, VacuumAndZeroDensityGiveUnitTransmittance) {
 
 
 // The lookups' four-wide exp (lib/fast_exp.h) against libm's double exp: within 3e-7 relative over
-// float's normal range, exact at 0 (a vacuum's transmittance is 1), 0 below it, never inf or NaN.
+// float's normal range, exact at 0 (a vacuum's transmittance is 1), 0 below it and for NaN, never
+// inf.
 TEST(FastExp, MatchesLibmAndClampsTheEnds) {
   double worst = 0.0;
   int n = 0;
@@ -125,6 +126,7 @@ TEST(FastExp, MatchesLibmAndClampsTheEnds) {
   const detail::Float4 ends = detail::exp4(detail::Float4{-87.5f, -inf, 88.7f, 1e30f});
   EXPECT_EQ(ends[0], 0.0f);
   EXPECT_EQ(ends[1], 0.0f);
+  EXPECT_EQ(detail::exp4(detail::Float4{std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f, 0.0f})[0], 0.0f);
   for (int i : {2, 3}) {
     EXPECT_TRUE(std::isfinite(ends[i]));
     EXPECT_GT(ends[i], 1e38f);
