@@ -21,6 +21,7 @@ LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatter
     : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {}
 
 Rgb LutSet::transmittance_of(const Columns& columns) const {
+  // Clamped before the conversion to float (a finite double past float's range would be UB).
   const Rgb tau = glm::min(extinction_.optical_depth(columns), Rgb(1e4));
   const detail::Float4 t = detail::exp4(detail::Float4{-float(tau.r), -float(tau.g), -float(tau.b), 0.0f});
   return Rgb(t[0], t[1], t[2]);

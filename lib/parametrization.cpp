@@ -78,12 +78,20 @@ double scattering_r_from_x(const ScatteringDomain& domain, double x_r) {
 double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
                            int mu_texels) {
   r = clamp_radius(r, bottom_radius, top_radius);
-  mu = clamp_cosine(mu);
   const double rho = rho_of(bottom_radius, r);
-  const double d = ray_hits_ground ? distance_to_bottom_boundary(r, std::min(mu, horizon_mu(r, bottom_radius)), bottom_radius)
-                                   : distance_to_top_boundary(r, std::max(mu, horizon_mu(r, bottom_radius)), top_radius);
-  return scattering_mu_index_from_distance(bottom_radius, top_radius, r, rho, shell_h(bottom_radius, top_radius), d,
+  const ScatteringRay ray = scattering_ray(bottom_radius, top_radius, r, rho, mu, ray_hits_ground);
+  return scattering_mu_index_from_distance(bottom_radius, top_radius, r, rho, shell_h(bottom_radius, top_radius), ray.d,
                                            ray_hits_ground, mu_texels);
+}
+
+ScatteringRay scattering_ray(double bottom_radius, double top_radius, double r, double rho, double mu,
+                             bool ray_hits_ground) {
+  const double mu_h = r > bottom_radius ? -rho / r : 0.0;  // horizon_mu, from rho
+  ScatteringRay ray;
+  ray.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
+  ray.d = ray_hits_ground ? distance_to_bottom_boundary(r, ray.mu, bottom_radius)
+                          : distance_to_top_boundary(r, ray.mu, top_radius);
+  return ray;
 }
 
 double scattering_mu_index_from_distance(double bottom_radius, double top_radius, double r, double rho, double H,
@@ -133,7 +141,10 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 
 // a(mu_s) of Bruneton's mu_s mapping.
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s) {
-  const double H = shell_h(bottom_radius, top_radius);
+  return scattering_mu_s_a(bottom_radius, top_radius, shell_h(bottom_radius, top_radius), mu_s);
+}
+
+double scattering_mu_s_a(double bottom_radius, double top_radius, double H, double mu_s) {
   const double d_min = top_radius - bottom_radius;
   const double d = distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius);
   return (d - d_min) / (H - d_min);

@@ -96,12 +96,11 @@ ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool r
   const AxisWeight wr = axis_weight(scattering_x_r_from_rho(rho, rho_min_, rho_max_) * (sizes_.r - 1), 0, sizes_.r - 1);
   // The ray's mu clamped to its half at the horizon, and its distance to the boundary it reaches:
   // both the mu axis and the length factor take them.
+  const ScatteringRay ray = scattering_ray(R_g, R_t, r, rho, mu, ray_hits_ground);
   RayWeights out;
-  const double mu_h = r > R_g ? -rho / r : 0.0;  // horizon_mu from rho
-  out.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
-  const double d = ray_hits_ground ? distance_to_bottom_boundary(r, out.mu, R_g) : distance_to_top_boundary(r, out.mu, R_t);
+  out.mu = ray.mu;
   const int half = sizes_.mu / 2;
-  const double mu_index = scattering_mu_index_from_distance(R_g, R_t, r, rho, shell_h_, d, ray_hits_ground, sizes_.mu);
+  const double mu_index = scattering_mu_index_from_distance(R_g, R_t, r, rho, shell_h_, ray.d, ray_hits_ground, sizes_.mu);
   const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
   out.r0 = wr.i0;
   out.r1 = wr.i1;
@@ -109,7 +108,7 @@ ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool r
   out.mu0 = wm.i0;
   out.mu1 = wm.i1;
   out.wmu = static_cast<float>(wm.w);
-  if (normalized_) out.factor = ray_length_factor(R_g, R_t, d);
+  if (normalized_) out.factor = ray_length_factor(R_g, R_t, ray.d);
   return out;
 }
 
@@ -145,7 +144,8 @@ void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* o
   const size_t nq = quantities_.size(), stride = nq * 3;
   const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
   const AxisWeight ws =
-      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
+      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, shell_h_, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0,
+                  sizes_.mu_s - 1);
   const AxisWeight wn = axis_weight(scattering_x_nu(ray.mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
   // The 8 (r, mu, nu) corners: offset of their lower mu_s texel, and weight.
   size_t corner[8];

@@ -50,9 +50,15 @@ double scattering_x_r_from_rho(double rho, double rho_min, double rho_max);
 //    filtering never crosses the horizon.
 double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
                            int mu_texels);
-// The same from what a lookup has at hand: r (clamped to the shell), rho = sqrt(r^2 - R_g^2),
-// H = sqrt(R_t^2 - R_g^2) and d, the distance to the boundary the ray reaches with mu clamped
-// to its half at the horizon.
+// The ray the mu axis takes for (r, mu), given rho = sqrt(r^2 - R_g^2): mu clamped to its half
+// at the horizon, and d, its distance to the boundary it reaches (the ray-length factor's too).
+struct ScatteringRay {
+  double mu = 0.0, d = 0.0;
+};
+ScatteringRay scattering_ray(double bottom_radius, double top_radius, double r, double rho, double mu,
+                             bool ray_hits_ground);
+// The same index from what a lookup has at hand: r (clamped to the shell), rho, H =
+// sqrt(R_t^2 - R_g^2) and scattering_ray's d.
 double scattering_mu_index_from_distance(double bottom_radius, double top_radius, double r, double rho, double H,
                                          double d, bool ray_hits_ground, int mu_texels);
 // The inverse for a texel-index position inside one half; sets ray_hits_ground from the half.
@@ -65,6 +71,7 @@ double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_mi
 // The same from a = scattering_mu_s_a(mu_s) and A = scattering_mu_s_a(mu_s_min), for a table that
 // keeps A.
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s);
+double scattering_mu_s_a(double bottom_radius, double top_radius, double H, double mu_s);  // H kept by the caller
 double scattering_x_mu_s_from_a(double a, double A);
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x_mu_s);
 // nu, as the view's azimuth about the zenith relative to the sun: x = (1 - cos phi) / 2 with
