@@ -36,6 +36,18 @@ inline Float4 exp4(Float4 x) {
   return (Float4)((Int4)(p * (Float4)scale) & ~under);
 }
 
+// The smaller of each pair of lanes.
+inline Float4 min4(Float4 a, Float4 b) {
+  const Int4 a_less = a < b;
+  return (Float4)(((Int4)a & a_less) | ((Int4)b & ~a_less));
+}
+
+// a's lane where x's lane is above -inf, else b's.
+inline Float4 where_above_minus_inf(Float4 x, Float4 a, Float4 b) {
+  const Int4 above = x > -__builtin_huge_valf();
+  return (Float4)(((Int4)a & above) | ((Int4)b & ~above));
+}
+
 #else
 // The same interface and ends without vector extensions: four floats, libm's expf each.
 struct Float4 {
@@ -56,6 +68,14 @@ inline Float4 operator-(Float4 a, Float4 b) {
   return a;
 }
 inline Float4& operator+=(Float4& a, Float4 b) { return a = a + b; }
+inline Float4 min4(Float4 a, Float4 b) {
+  for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
+  return a;
+}
+inline Float4 where_above_minus_inf(Float4 x, Float4 a, Float4 b) {
+  for (int i = 0; i < 4; ++i) a.v[i] = x.v[i] > -HUGE_VALF ? a.v[i] : b.v[i];
+  return a;
+}
 inline Float4 operator*(float s, Float4 a) {
   for (float& v : a.v) v *= s;
   return a;

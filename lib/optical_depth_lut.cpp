@@ -44,6 +44,7 @@ OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
   RadiusRow row;
   row.r = clamp_radius(r, bottom_radius_, top_radius_);
   row.rho = safe_sqrt((row.r - bottom_radius_) * (row.r + bottom_radius_));
+  row.mu_axis = transmittance_mu_axis(top_radius_, row.r, row.rho, shell_h_, mu_texels_);
   const double v = transmittance_v_from_rho(row.rho, shell_h_, r_texels_);
   // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.
   const double y = v * r_texels_ - 0.5, fy0 = std::floor(y);
@@ -58,9 +59,10 @@ Columns OpticalDepthLut::column_to_top(double r, double mu) const { return colum
 Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
   Columns out;
   if (channels_.empty()) return out;
-  const double x = transmittance_u_from_mu(top_radius_, row.r, row.rho, shell_h_, mu, mu_texels_) * mu_texels_ - 0.5;
-  const double fx0 = std::floor(x), fx = x - fx0;
-  const int x0 = std::clamp(static_cast<int>(fx0), 0, mu_texels_ - 1), x1 = std::min(x0 + 1, mu_texels_ - 1);
+  // GL bilinear filtering with clamp-to-edge: the position is in [0, n - 1], so no clamp.
+  const double x = row.mu_axis.position(mu);
+  const int x0 = std::min(static_cast<int>(x), mu_texels_ - 2), x1 = x0 + 1;
+  const double fx = x - x0;
   const int y0 = row.y0, y1 = row.y1;
   const double fy = row.fy;
   const size_t nc = channels_.size();
@@ -70,36 +72,27 @@ Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
   // Bilinear in log(column): columns vary exponentially with the lowest altitude a ray reaches,
   // which a linear blend of 256 texels across the horizon band gets wrong by up to 2 % in
   // transmittance; the log blend is exact for one exponential layer along mu. Where a corner
-  // is 0 (-inf here) the blend falls back to linear. Single precision: the texels are floats.
+  // is 0 (-inf here; the ozone column of a ray that stays above the layer) that channel blends
+  // linearly instead. Single precision: the texels are floats. All channels at once, four
+  // wide: the loads run past the texel's channels into the next texel (or the padding), and
+  // those lanes are dropped.
   const float gx = static_cast<float>(fx), gy = static_cast<float>(fy);
-  constexpr float kZero = -std::numeric_limits<float>::infinity();
-  float lowest = 0.0f;  // the smallest log of the four corners over all channels, without branches
-  for (size_t c = 0; c < nc; ++c) lowest = std::min({lowest, l00[c], l01[c], l10[c], l11[c]});
-  if (lowest > kZero) {
-    // All channels at once, four wide: the loads run past the texel's channels into the next
-    // texel (or the padding), and those lanes are dropped.
-    detail::Float4 a, b, c, d;
-    std::memcpy(&a, l00, sizeof a);
-    std::memcpy(&b, l01, sizeof b);
-    std::memcpy(&c, l10, sizeof c);
-    std::memcpy(&d, l11, sizeof d);
-    const detail::Float4 row0 = a + gx * (b - a), row1 = c + gx * (d - c);
-    const detail::Float4 columns = detail::exp4(row0 + gy * (row1 - row0));
-    for (size_t k = 0; k < nc; ++k) out[channels_[k]] = columns[static_cast<int>(k)];
-    return out;
+  detail::Float4 a, b, c, d;
+  std::memcpy(&a, l00, sizeof a);
+  std::memcpy(&b, l01, sizeof b);
+  std::memcpy(&c, l10, sizeof c);
+  std::memcpy(&d, l11, sizeof d);
+  const detail::Float4 row0 = a + gx * (b - a), row1 = c + gx * (d - c);
+  detail::Float4 columns = detail::exp4(row0 + gy * (row1 - row0));
+  const detail::Float4 lowest = detail::min4(detail::min4(a, b), detail::min4(c, d));  // per channel
+  bool all_positive = true;
+  for (size_t k = 0; k < nc; ++k) all_positive &= lowest[static_cast<int>(k)] > -std::numeric_limits<float>::infinity();
+  if (!all_positive) {
+    const detail::Float4 ea = detail::exp4(a), eb = detail::exp4(b), ec = detail::exp4(c), ed = detail::exp4(d);
+    const detail::Float4 lin0 = ea + gx * (eb - ea), lin1 = ec + gx * (ed - ec);
+    columns = detail::where_above_minus_inf(lowest, columns, lin0 + gy * (lin1 - lin0));
   }
-  for (size_t k = 0; k < nc; ++k) {
-    if (l00[k] > kZero && l01[k] > kZero && l10[k] > kZero && l11[k] > kZero) {
-      const float row0 = l00[k] + (l01[k] - l00[k]) * gx;
-      const float row1 = l10[k] + (l11[k] - l10[k]) * gx;
-      out[channels_[k]] = std::exp(row0 + (row1 - row0) * gy);
-      continue;
-    }
-    const float t00 = std::exp(l00[k]), t01 = std::exp(l01[k]), t10 = std::exp(l10[k]), t11 = std::exp(l11[k]);
-    const float row0 = t00 + (t01 - t00) * gx;
-    const float row1 = t10 + (t11 - t10) * gx;
-    out[channels_[k]] = row0 + (row1 - row0) * gy;
-  }
+  for (size_t k = 0; k < nc; ++k) out[channels_[k]] = columns[static_cast<int>(k)];
   return out;
 }
 

@@ -10,12 +10,19 @@ namespace atmolut {
 double texcoord_from_unit_range(double x, int texels) { return 0.5 / texels + x * (1.0 - 1.0 / texels); }
 double unit_range_from_texcoord(double u, int texels) { return (u - 0.5 / texels) / (1.0 - 1.0 / texels); }
 
-double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels) {
-  const double d = distance_to_top_boundary(r, clamp_cosine(mu), top_radius);
-  const double d_min = top_radius - r;
+TransmittanceMuAxis transmittance_mu_axis(double top_radius, double r, double rho, double H, int mu_texels) {
+  TransmittanceMuAxis axis;
+  axis.r = r;
+  axis.shell_rt2 = (top_radius - r) * (top_radius + r);
+  axis.d_min = top_radius - r;
   const double d_max = rho + H;
-  const double x_mu = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
-  return texcoord_from_unit_range(x_mu, mu_texels);
+  axis.last = mu_texels - 1;
+  axis.texels_per_metre = d_max > axis.d_min ? axis.last / (d_max - axis.d_min) : 0.0;
+  return axis;
+}
+
+double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels) {
+  return (transmittance_mu_axis(top_radius, r, rho, H, mu_texels).position(mu) + 0.5) / mu_texels;
 }
 
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,

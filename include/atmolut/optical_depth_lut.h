@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "atmolut/bake.h"
+#include "atmolut/parametrization.h"
 #include "atmolut/params.h"
 #include "atmolut/physics.h"
 
@@ -34,6 +35,7 @@ class OpticalDepthLut {
   // radius part once, then any number of mu.
   struct RadiusRow {
     double r = 0.0, rho = 0.0;
+    TransmittanceMuAxis mu_axis;
     int y0 = 0, y1 = 0;
     float fy = 0.0f;
   };

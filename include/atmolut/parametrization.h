@@ -2,6 +2,9 @@
 // LUT parametrizations: the one written specification of how a table's texture coordinates map
 // to physical arguments. shaders/atmolut_parametrization.glsl implements the same functions with
 // the same names; tests hold the two equal.
+#include <algorithm>
+#include <cmath>
+
 #include <glm/vec2.hpp>
 
 namespace atmolut {
@@ -17,6 +20,22 @@ double unit_range_from_texcoord(double u, int texels);
 // d_max = rho + H. Returns (u, v) = (mu axis, r axis) texture coordinates.
 // The two coordinates apart, given r's rho = sqrt(r^2 - R_g^2) and H (many lookups at one radius).
 double transmittance_u_from_mu(double top_radius, double r, double rho, double H, double mu, int mu_texels);
+// The mu axis at one radius as a texel-index position in [0, n_mu - 1] (u = (position + 0.5) /
+// n_mu), for many lookups at that radius: the radius's part is taken once, and a lookup is a
+// square root and two multiply-adds. The distance d is taken as -r mu + sqrt(...), which cancels
+// for mu > 0 but only to ~1e-16 r absolute: a billionth of a texel, so no conjugate division.
+struct TransmittanceMuAxis {
+  double r = 0.0, shell_rt2 = 0.0;  // r and R_t^2 - r^2
+  double d_min = 0.0;               // R_t - r
+  double texels_per_metre = 0.0;    // (n_mu - 1) / (d_max - d_min), 0 where the axis is one point
+  double last = 0.0;                // n_mu - 1
+  double position(double mu) const {
+    mu = std::clamp(mu, -1.0, 1.0);
+    const double d = -r * mu + std::sqrt(std::max(shell_rt2 + r * r * mu * mu, 0.0));
+    return std::clamp((d - d_min) * texels_per_metre, 0.0, last);
+  }
+};
+TransmittanceMuAxis transmittance_mu_axis(double top_radius, double r, double rho, double H, int mu_texels);
 double transmittance_v_from_rho(double rho, double H, int r_texels);
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,
                                       int mu_texels, int r_texels);
