@@ -40,12 +40,19 @@ Rgb scattering_coefficient(const AtmosphereParams& params, const Columns& densit
 // Gauss-Legendre directions over the sphere, split at the horizon of radius r so that no node
 // straddles the jump between sky and ground radiance; azimuth phi about the zenith from the
 // sun's vertical plane. Weights are solid angles (sum 4 pi).
+// even_in_azimuth: for an integrand that depends on the direction only through mu and nu (the
+// light of a sky lit by one sun, not a view's phase function), which is even in phi: only the
+// azimuths in (0, pi) are made, each with twice the weight. Their mirror images in the sun's
+// vertical plane would give the same values, so the sums are the same at half the cost.
 struct Direction {
   double mu, sin_theta, cos_phi, sin_phi, weight;
   bool hits_ground;
 };
 void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_count, bool upper_hemisphere_only,
-                       std::vector<Direction>& out) {
+                       bool even_in_azimuth, std::vector<Direction>& out) {
+  const bool mirrored = even_in_azimuth && phi_count % 2 == 0;
+  const int phi_made = mirrored ? phi_count / 2 : phi_count;
+  const double phi_weight = (mirrored ? 2.0 : 1.0) * 2.0 * kPi / phi_count;
   const GaussLegendre rule(mu_per_part);
   out.clear();
   const double mu_h = upper_hemisphere_only ? 0.0 : horizon_mu(r, bottom_radius);
@@ -60,9 +67,9 @@ void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_
       const double u = 0.5 * (1.0 + rule.nodes[i]);
       const double mu = horizon + sign * span * u * u, w = rule.weights[i] * span * u;
       const double sin_theta = std::sqrt(std::max(0.0, 1.0 - mu * mu));
-      for (int k = 0; k < phi_count; ++k) {
+      for (int k = 0; k < phi_made; ++k) {
         const double phi = (k + 0.5) * 2.0 * kPi / phi_count;
-        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), w * 2.0 * kPi / phi_count, hits});
+        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), w * phi_weight, hits});
       }
     }
   };
@@ -370,7 +377,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
       double r, mu_s;
       sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
       // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the second-order light is smooth.
-      sphere_directions(r, R_g, 6, 8, false, dirs);
+      sphere_directions(r, R_g, 6, 8, false, true, dirs);
       Rgb l2(0.0), f_ms(0.0);
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
@@ -440,55 +447,71 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     }
     const ScatteringLut::RayWeights source_row =
         multiple.table ? multiple.table->ray_weights(row.r, row.mu, row.hits_ground) : ScatteringLut::RayWeights{};
+    // The row's texels, sun by sun: those whose ray crosses the shadow's edge are integrated
+    // piece by piece; the rest share the row's nodes.
+    const int texel_count = sizes.nu * sizes.mu_s;
+    std::vector<double> mu_s_of(texel_count), nu_of(texel_count);
+    std::vector<char> edge_inside(texel_count, 0);
+    std::vector<Rgb> sr(texel_count, Rgb(0.0)), sm(texel_count, Rgb(0.0)), ms(texel_count, Rgb(0.0));
     std::vector<double> crossings;
-    for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
-      for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
-        const double mu_s = table_mu_s(domain, sizes, mu_s_i);
-        const double nu = table_nu(sizes, row.mu, mu_s, nu_i);
-        float* out = &texels[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * nq * 3];
-        crossings.clear();
-        add_shadow_crossings(R_g, row.r, row.mu, mu_s, nu, row.d, crossings);
-        bool edge_inside = false;
-        for (double t : crossings)
-          if (row.r * mu_s + t * nu < 0.0) edge_inside = true;  // behind the terminator's plane
-        PhaseFreeSingle single;
-        if (edge_inside) {
-          single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
-        } else {
-          Rgb sr(0.0), sm(0.0);
-          for (size_t k = 0; k < nodes.size(); ++k) {
-            const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
-            if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
-            const Rgb t = base.transmittance_of(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]) * nodes[k].weight;
-            sr += t * dens[k][ComponentId::rayleigh];
-            sm += t * dens[k][ComponentId::mie];
-          }
-          if (p.rayleigh) single.rayleigh = sr * p.rayleigh->scattering;
-          if (p.mie) single.mie = sm * p.mie->scattering;
-        }
-        Rgb ms(0.0), ms_mie(0.0);
-        if (multiple.transfer) {
-          // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
-          for (size_t k = 0; k < nodes.size(); ++k) {
-            const double mu_s_t = mu_s_at(row.r, mu_s, nu, nodes[k].t, r_t[k]);
-            ms += sigma_s[k] * multiple.transfer->lookup(transfer_r[k], mu_s_t) * t_start[k] * nodes[k].weight;
-          }
-        } else if (multiple.table && source_multiple >= 0) {
-          Rgb q[4];
-          multiple.table->lookup(source_row, mu_s, nu, q);
-          ms = q[source_multiple];
-          if (source_mie >= 0) ms_mie = q[source_mie];
-        }
-        size_t k = 0;
-        auto put = [&](const Rgb& v) {
-          for (int c = 0; c < 3; ++c) out[k * 3 + c] = static_cast<float>(std::max(v[c] * row.scale, 0.0));
-          ++k;
-        };
-        if (p.rayleigh) put(single.rayleigh);
-        if (p.mie) put(single.mie);
-        if (with_multiple) put(ms);
-        if (source_mie >= 0) put(ms_mie);
+    for (int j = 0; j < texel_count; ++j) {
+      const int nu_i = j / sizes.mu_s, mu_s_i = j % sizes.mu_s;
+      mu_s_of[j] = table_mu_s(domain, sizes, mu_s_i);
+      nu_of[j] = table_nu(sizes, row.mu, mu_s_of[j], nu_i);
+      crossings.clear();
+      add_shadow_crossings(R_g, row.r, row.mu, mu_s_of[j], nu_of[j], row.d, crossings);
+      for (double t : crossings)
+        if (row.r * mu_s_of[j] + t * nu_of[j] < 0.0) edge_inside[j] = 1;  // behind the terminator's plane
+    }
+    // Node by node over all of the row's suns: a node's sun lookups all fall in the two rows of
+    // the optical-depth table at its radius (6 KB, in L1 cache), where texel by texel they
+    // jumped across the table. Same sums, in another order.
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      const double w_r = nodes[k].weight * dens[k][ComponentId::rayleigh];
+      const double w_m = nodes[k].weight * dens[k][ComponentId::mie];
+      for (int j = 0; j < texel_count; ++j) {
+        if (edge_inside[j]) continue;
+        const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
+        if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
+        const Rgb t = base.transmittance_of(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]);
+        sr[j] += t * w_r;
+        sm[j] += t * w_m;
       }
+      if (multiple.transfer) {
+        // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
+        const Rgb w_ms = sigma_s[k] * t_start[k] * nodes[k].weight;
+        for (int j = 0; j < texel_count; ++j) {
+          const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
+          ms[j] += w_ms * multiple.transfer->lookup(transfer_r[k], mu_s_t);
+        }
+      }
+    }
+    for (int j = 0; j < texel_count; ++j) {
+      const double mu_s = mu_s_of[j], nu = nu_of[j];
+      float* out = &texels[(size_t(y) * width + j) * nq * 3];
+      PhaseFreeSingle single;
+      if (edge_inside[j]) {
+        single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
+      } else {
+        if (p.rayleigh) single.rayleigh = sr[j] * p.rayleigh->scattering;
+        if (p.mie) single.mie = sm[j] * p.mie->scattering;
+      }
+      Rgb ms_mie(0.0);
+      if (multiple.table && source_multiple >= 0) {
+        Rgb q[4];
+        multiple.table->lookup(source_row, mu_s, nu, q);
+        ms[j] = q[source_multiple];
+        if (source_mie >= 0) ms_mie = q[source_mie];
+      }
+      size_t q = 0;
+      auto put = [&](const Rgb& v) {
+        for (int c = 0; c < 3; ++c) out[q * 3 + c] = static_cast<float>(std::max(v[c] * row.scale, 0.0));
+        ++q;
+      };
+      if (p.rayleigh) put(single.rayleigh);
+      if (p.mie) put(single.mie);
+      if (with_multiple) put(ms[j]);
+      if (source_mie >= 0) put(ms_mie);
     }
   });
   return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
@@ -500,7 +523,7 @@ namespace {
 template <class Radiance>
 std::vector<Rgb> ground_irradiance(double bottom_radius, Radiance&& radiance) {
   std::vector<Direction> dirs;
-  sphere_directions(bottom_radius, bottom_radius, 16, 16, true, dirs);
+  sphere_directions(bottom_radius, bottom_radius, 16, 16, true, true, dirs);
   std::vector<Rgb> e(kGroundMuS);
   for (int j = 0; j < kGroundMuS; ++j) {
     const double mu_s = ground_mu_s(j);
@@ -628,7 +651,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const double mu_s = table_mu_s(domain, sizes, mu_s_i);
       const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
       std::vector<Direction> dirs;
-      sphere_directions(r, R_g, 8, 16, false, dirs);
+      sphere_directions(r, R_g, 8, 16, false, false, dirs);
       // incoming[k]: the light from direction k whose angular structure the directions resolve;
       // peaked[k]: order 2's Mie single scattering without its phase function (split_mie).
       // Order 3 likewise: order 2's Mie-by-Mie light, sharp about the sun by K_mm(nu), kept apart
@@ -725,7 +748,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         for (int mi = 0; mi < transfer_mu_s; ++mi) {
           double r, mu_s;
           sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
-          sphere_directions(r, R_g, 8, 16, false, dirs);
+          sphere_directions(r, R_g, 8, 16, false, false, dirs);
           Rgb mean(0.0);
           for (const Direction& dir : dirs) {
             mean += incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));
@@ -820,7 +843,7 @@ SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radianc
       sun_angle_r_mu_s_from_index(R_g, R_t, mu_s_min, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
       // 16 Gauss-Legendre zenith nodes over the upper hemisphere (dense at the bright horizon),
       // 16 azimuths.
-      sphere_directions(r, R_g, 16, 16, true, dirs);
+      sphere_directions(r, R_g, 16, 16, true, true, dirs);
       const Rgb e = hemisphere_irradiance(mu_s, dirs, [&](double mu, double nu) { return radiance(r, mu, mu_s, nu); });
       for (int c = 0; c < 3; ++c) texels[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(std::max(e[c], 0.0));
     }
