@@ -369,42 +369,128 @@ Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfe
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options) {
   const AtmosphereParams& p = base.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius;
-  std::vector<float> texels(size_t(mu_s_texels) * r_texels * 3);
+  const size_t texel_count = size_t(mu_s_texels) * r_texels;
+  // What one texel x = (r, mu_s) gathers from the isotropic light Psi of the order before: the
+  // nodes y of its directions' rays, each weighted by (w_dir / 4 pi) sigma_s(y) T(x, y) w_y, and
+  // where a direction meets the ground, the light the ground reflects there (weighted by
+  // (w_dir / 4 pi) T(x, g) albedo / pi, times the ground's irradiance at the sun's mu_s there).
+  struct Node {
+    SunAngleTable::RadiusWeights at_r;
+    float mu_s;
+    float weight[3];
+  };
+  struct Gather {
+    std::vector<Node> nodes;
+    std::vector<Node> ground;      // at_r unused: the ground's irradiance is one row
+    std::vector<Node> irradiance;  // r = R_g only: the same rays, weighted w_dir mu for the irradiance
+  };
+  std::vector<Gather> gather(texel_count);
+  std::vector<float> psi(texel_count * 3);  // order 2: L_2 with the ground's first reflection
+  const SunAngleTable layout(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels,
+                             std::vector<float>(texel_count * 3, 1.0f));
   parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
     std::vector<Direction> dirs;
     std::vector<CachedNode> cached;
     for (int mi = 0; mi < mu_s_texels; ++mi) {
       double r, mu_s;
       sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
-      // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the second-order light is smooth.
+      Gather& g = gather[size_t(ri) * mu_s_texels + mi];
+      // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the light of the orders is smooth.
       sphere_directions(r, R_g, 6, 8, false, true, dirs);
-      Rgb l2(0.0), f_ms(0.0);
+      Rgb l2(0.0);
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
         const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
         const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
         Rgb lf = (single.rayleigh + single.mie) / (4.0 * kPi);  // isotropic phase (Hillaire 2020, eq. 6)
+        const double w = dir.weight / (4.0 * kPi);
         if (dir.hits_ground) {
           const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
           const Rgb t = base.transmittance_along(r, dir.mu, d, true);
           lf += t * base.transmittance_to_point_sun(R_g, mu_s_g) * (std::max(mu_s_g, 0.0) / kPi) * p.ground_albedo;
+          const Rgb wg = t * (w / kPi) * p.ground_albedo;
+          g.ground.push_back({{}, float(mu_s_g), {float(wg.r), float(wg.g), float(wg.b)}});
         }
-        // Fraction of isotropic unit light transferred back to the point (eq. 8).
-        cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
-        Rgb transfer(0.0);
-        for (const CachedNode& n : cached) transfer += n.scattering * n.to_start * n.weight;
-        const double w = dir.weight / (4.0 * kPi);
         l2 += lf * w;
-        f_ms += transfer * w;
+        cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
+        for (const CachedNode& n : cached) {
+          const Rgb wn = n.scattering * n.to_start * (n.weight * w);
+          const float mu_s_n = float(mu_s_at(r, mu_s, nu, n.t, n.r_t));
+          g.nodes.push_back({layout.radius_weights(n.r_t), mu_s_n, {float(wn.r), float(wn.g), float(wn.b)}});
+          if (ri == 0 && !dir.hits_ground) {
+            const Rgb we = wn * (4.0 * kPi * dir.mu);
+            g.irradiance.push_back({g.nodes.back().at_r, mu_s_n, {float(we.r), float(we.g), float(we.b)}});
+          }
+        }
       }
-      // Sum of the geometric series 1 + f + f^2 + ...; f -> 1 only for extreme coefficients,
-      // where the approximation fails anyway (capped so the table stays finite).
-      for (int c = 0; c < 3; ++c) {
-        const double psi = l2[c] / (1.0 - std::min(f_ms[c], 0.999));
-        texels[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(psi);
-      }
+      for (int c = 0; c < 3; ++c) psi[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(l2[c]);
     }
   });
+  // The orders in the isotropic approximation, each gathered from the last over the whole
+  // shell, so that a point in the planet's shadow takes its light from the lit air towards the
+  // sun. (Hillaire 2020 sums them as L_2 (1 + f + f^2 + ...) with f the transfer of x itself, as
+  // if x's neighbours were lit as x is.) Until an order adds less than 0.1 % of any texel's sum
+  // (floored at 1e-4 of the channel's brightest: the night side's light starts at 0 and would
+  // take dozens of orders to settle, unseen); past the cap, the rest as a geometric series of
+  // the last two orders' ratio, which by then has settled.
+  constexpr int kMaxOrder = 64;
+  constexpr double kOrderTolerance = 1e-3;
+  std::vector<double> total(psi.begin(), psi.end());
+  std::vector<float> next(texel_count * 3), previous;
+  auto gathered = [](const std::vector<Node>& nodes, auto&& light) {
+    Rgb sum(0.0);
+    for (const Node& n : nodes) sum += Rgb(n.weight[0], n.weight[1], n.weight[2]) * light(n);
+    return sum;
+  };
+  for (int order = 3; order <= kMaxOrder; ++order) {
+    const SunAngleTable last(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels, psi);
+    auto from_last = [&](const Node& n) { return last.lookup(n.at_r, n.mu_s); };
+    // The ground's irradiance from the last order's light, as a table of two equal rows.
+    std::vector<float> ground(size_t(mu_s_texels) * 2 * 3);
+    for (int mi = 0; mi < mu_s_texels; ++mi) {
+      const Rgb e = gathered(gather[mi].irradiance, from_last);
+      for (int c = 0; c < 3; ++c) ground[size_t(mi) * 3 + c] = ground[(size_t(mu_s_texels) + mi) * 3 + c] = float(std::max(e[c], 0.0));
+    }
+    const SunAngleTable ground_table(SunAngleTableKind::sky_irradiance, R_g, R_t, -1.0, mu_s_texels, 2, ground);
+    const SunAngleTable::RadiusWeights at_ground = ground_table.radius_weights(R_g);
+    double floor[3] = {0.0, 0.0, 0.0};
+    for (size_t i = 0; i < texel_count; ++i)
+      for (int c = 0; c < 3; ++c) floor[c] = std::max(floor[c], 1e-4 * total[i * 3 + c]);
+    std::vector<double> row_step(r_texels, 0.0);
+    parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
+      for (size_t i = size_t(ri) * mu_s_texels; i < size_t(ri + 1) * mu_s_texels; ++i) {
+        const Rgb v = gathered(gather[i].nodes, from_last) +
+                      gathered(gather[i].ground, [&](const Node& n) { return ground_table.lookup(at_ground, n.mu_s); });
+        for (int c = 0; c < 3; ++c) {
+          next[i * 3 + c] = float(std::max(v[c], 0.0));
+          total[i * 3 + c] += next[i * 3 + c];
+          if (total[i * 3 + c] > 0.0)
+            row_step[ri] = std::max(row_step[ri], next[i * 3 + c] / std::max(total[i * 3 + c], floor[c]));
+        }
+      }
+    });
+    previous.swap(psi);
+    psi.swap(next);
+    next.resize(texel_count * 3);
+    if (*std::max_element(row_step.begin(), row_step.end()) < kOrderTolerance) break;
+    if (order == kMaxOrder) {
+      // The ratio of the last two orders' light over the whole table, per channel: by now the
+      // leading eigenvalue of the transfer (a texel's own ratio can exceed 1 on the night side,
+      // where the light is still arriving).
+      double sum_last[3] = {0.0, 0.0, 0.0}, sum_before[3] = {0.0, 0.0, 0.0};
+      for (size_t i = 0; i < texel_count * 3; ++i) {
+        sum_last[i % 3] += psi[i];
+        sum_before[i % 3] += previous[i];
+      }
+      for (size_t i = 0; i < texel_count * 3; ++i) {
+        const int c = int(i % 3);
+        const double q = sum_before[c] > 0.0 ? std::min(sum_last[c] / sum_before[c], 0.99) : 0.0;
+        total[i] += psi[i] * q / (1.0 - q);
+      }
+    }
+  }
+  std::vector<float> texels(texel_count * 3);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = static_cast<float>(total[i]);
   return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels, std::move(texels));
 }
 

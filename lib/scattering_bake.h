@@ -22,8 +22,10 @@ Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& 
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
                                              bool ray_hits_ground, bool share_at_kinks = false);
 
-// Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s) = L_2 / (1 - f_ms), with the ground's
-// first reflection in L_2, over the whole shell and every sun.
+// Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s), the isotropic light of orders >= 2
+// per unit scattering coefficient, over the whole shell and every sun: L_2 as Hillaire's (isotropic
+// phase, the ground's first reflection), the orders after it each gathered from the last across
+// the table (with the ground's reflection of each) instead of Hillaire's L_2 / (1 - f_ms).
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options);
 
 // Multiple scattering over [0, d] of a ray from the transfer table: the integral of

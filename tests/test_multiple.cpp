@@ -40,9 +40,10 @@ struct Reference {
 // Monte Carlo's standard error small against the floor only. A first pass of 4096 paths a view
 // estimates P90; the second runs each view until its standard error is kMonteCarloError of
 // max(L, 1e-3 P90) (so deep-twilight views no longer run to the path cap).
-Reference monte_carlo(const AtmosphereParams& p) {
+Reference monte_carlo(const AtmosphereParams& p, size_t view_stride = 1) {
   Reference ref;
-  ref.views = multiple_scattering_test_views(p);
+  const std::vector<ViewAngles> all = multiple_scattering_test_views(p);
+  for (size_t i = 0; i < all.size(); i += view_stride) ref.views.push_back(all[i]);
   std::vector<Rgb> rough;
   for (size_t i = 0; i < ref.views.size(); ++i) {
     MonteCarloOptions o;
@@ -136,14 +137,43 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 4.6e-2 max 9.5e-2, fast p95 0.18 max 0.58; mars exact p95 6.4e-2 max 0.136
-// (0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.45 max 0.90. The
+// earth exact p95 4.6e-2 max 9.5e-2, fast p95 0.151 max 0.559 (0.18 and 0.58 with Hillaire's
+// geometric series); mars exact p95 6.4e-2 max 0.136 (0.147 and 0.34 before orders 2 and 3 got
+// their Mie product kernels), fast p95 0.461 max 0.90 (0.45 and 0.90 with the series). The
 // issue's targets (exact 1 % p95, 2 % max; fast 5 % p95) are not met: the errors sit in twilight
 // (the 4D table's azimuth and sun axes there) and, for mars, the horizon band.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.055, 0.11, 0.2, 0.65}, Bounds{"mars", 0.07, 0.15, 0.5, 1.0}),
+                         ::testing::Values(Bounds{"earth", 0.055, 0.11, 0.17, 0.62}, Bounds{"mars", 0.07, 0.15, 0.5, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
+
+// With one isotropically scattering component (earth's Rayleigh coefficients and profile, no
+// ozone) the fast mode's isotropic model is exact: a point's light of orders >= 2 is a function
+// of (r, mu_s) alone and scatters the same way into every view. What is left is its numerics
+// (the 32 x 32 transfer table, 6 + 6 zenith x 8 azimuth directions, the 4D table), so this
+// bounds them without the phase-function approximation. The orders iterated across the table
+// measure (at 1 % Monte Carlo error, 36 views) p50 1.1 %, p95 4.0 %, max 5.7 %; Hillaire's
+// geometric series, which takes each point's neighbours as lit as the point itself, measured
+// p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36 views):
+// fast p95 4.5 %, max 6.0 %; exact max 3.9 %.
+TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
+  AtmosphereParams p = preset("earth");
+  Component iso = *p.rayleigh;
+  iso.phase = PhaseKind::henyey_greenstein;
+  iso.g = 0.0;
+  p.mie = iso;
+  p.rayleigh.reset();
+  p.ozone.reset();
+  const Reference ref = monte_carlo(p, 2);
+  const Quantiles f = errors_against(bake(with_mode(p, MultipleScattering::fast, 0)), ref);
+  const Quantiles e = errors_against(bake(with_mode(p, MultipleScattering::exact, 0)), ref);
+  std::printf("isotropic: %zu views, Monte Carlo standard error <= %.3f\n", ref.views.size(), ref.worst_relative_error);
+  std::printf("isotropic: fast p50 %.3e p95 %.3e max %.3e; exact p50 %.3e p95 %.3e max %.3e\n", f.p50, f.p95, f.max,
+              e.p50, e.p95, e.max);
+  EXPECT_LE(f.p95, 0.05);
+  EXPECT_LE(f.max, 0.065);
+  EXPECT_LE(e.max, 0.042);
+}
 
 // The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in
 // effect), sun at the zenith, no absorption, black ground, exact multiple scattering.
