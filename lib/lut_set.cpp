@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include <glm/common.hpp>
@@ -18,12 +19,22 @@
 namespace atmolut {
 
 LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables)
-    : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {}
+    : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {
+  for (int i = 0; i < kComponentCount; ++i)
+    for (int c = 0; c < 3; ++c) extinction_lanes_[i][c] = static_cast<float>(extinction_.per_component[i][c]);
+}
 
 Rgb LutSet::transmittance_of(const Columns& columns) const {
-  // Clamped before the conversion to float (a finite double past float's range would be UB).
-  const Rgb tau = glm::min(extinction_.optical_depth(columns), Rgb(1e4));
-  const detail::Float4 t = detail::exp4(detail::Float4{-float(tau.r), -float(tau.g), -float(tau.b), 0.0f});
+  // Optical depth sum_c extinction_c max(column_c, 0) in float, like the texels the columns come
+  // from. Each column is clamped to [0, 1e30] before its conversion (a finite double past float's
+  // range would be undefined behaviour), the depth to 1e4 (exp4 gives 0 from 87 on anyway).
+  detail::Float4 tau{};
+  for (int i = 0; i < kComponentCount; ++i) {
+    detail::Float4 e;
+    std::memcpy(&e, extinction_lanes_[i], sizeof e);
+    tau += static_cast<float>(std::clamp(columns.m[i], 0.0, 1e30)) * e;
+  }
+  const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
   return Rgb(t[0], t[1], t[2]);
 }
 

@@ -77,6 +77,9 @@ class LutSet {
   AtmosphereParams params_;
   OpticalDepthLut optical_depth_;
   Extinction extinction_;
+  // The same per component in single precision, four lanes (R, G, B, 0) each: transmittance_of's
+  // three multiply-adds.
+  alignas(16) float extinction_lanes_[kComponentCount][4] = {};
   InScatterTables tables_;
 };
 
