@@ -24,6 +24,9 @@ constexpr double kPi = std::numbers::pi;
 // the quadrature well below the table's interpolation error (measured in test_scattering).
 constexpr int kRayNodes = 8;
 
+// Azimuths of the orders of scattering's directions about each point (bake_orders_of_scattering).
+constexpr int kDensityAzimuths = 24;
+
 const GaussLegendre& ray_rule() {
   static const GaussLegendre rule(kRayNodes);
   return rule;
@@ -737,7 +740,12 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const double mu_s = table_mu_s(domain, sizes, mu_s_i);
       const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
       std::vector<Direction> dirs;
-      sphere_directions(r, R_g, 8, 16, false, false, dirs);
+      // 8 + 8 zenith nodes, 24 azimuths. The Mie forward peak of the light arriving at a point
+      // (mars's dust: g = 0.85, some 10 degrees wide) against the view's phase function needs
+      // the azimuths: with 16, the orders 2..3 of a horizontal view at mars's ground towards
+      // the sun came out 3.6 % low (7.5 % with the sun set 6 degrees), with 24 2.0 % (3.1 %);
+      // 48 gave the same. More zenith nodes (12) bought nothing.
+      sphere_directions(r, R_g, 8, kDensityAzimuths, false, false, dirs);
       // incoming[k]: the light from direction k whose angular structure the directions resolve;
       // peaked[k]: order 2's Mie single scattering without its phase function (split_mie).
       // Order 3 likewise: order 2's Mie-by-Mie light, sharp about the sun by K_mm(nu), kept apart
@@ -834,7 +842,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         for (int mi = 0; mi < transfer_mu_s; ++mi) {
           double r, mu_s;
           sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
-          sphere_directions(r, R_g, 8, 16, false, false, dirs);
+          sphere_directions(r, R_g, 8, kDensityAzimuths, false, true, dirs);
           Rgb mean(0.0);
           for (const Direction& dir : dirs) {
             mean += incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));

@@ -132,18 +132,19 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 
 #ifdef ATMOLUT_LONG_TESTS
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.03, 0.07, 0.2, 0.65}, Bounds{"mars", 0.06, 0.13, 0.5, 1.0},
+                         ::testing::Values(Bounds{"earth", 0.025, 0.06, 0.16, 0.6}, Bounds{"mars", 0.045, 0.075, 0.5, 1.0},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 4.6e-2 max 9.5e-2, fast p95 0.151 max 0.559 (0.18 and 0.58 with Hillaire's
-// geometric series); mars exact p95 6.4e-2 max 0.136 (0.147 and 0.34 before orders 2 and 3 got
-// their Mie product kernels), fast p95 0.461 max 0.90 (0.45 and 0.90 with the series). The
+// earth exact p95 4.7e-2 max 9.2e-2, fast p95 0.151 max 0.559 (0.18 and 0.58 with Hillaire's
+// geometric series); mars exact p95 4.8e-2 max 7.5e-2 (6.4e-2 and 0.136 with 16 density
+// azimuths, 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.461
+// max 0.90 (0.45 and 0.90 with the series). The
 // issue's targets (exact 1 % p95, 2 % max; fast 5 % p95) are not met: the errors sit in twilight
 // (the 4D table's azimuth and sun axes there) and, for mars, the horizon band.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.055, 0.11, 0.17, 0.62}, Bounds{"mars", 0.07, 0.15, 0.5, 1.0}),
+                         ::testing::Values(Bounds{"earth", 0.055, 0.105, 0.17, 0.62}, Bounds{"mars", 0.055, 0.085, 0.5, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
