@@ -55,6 +55,7 @@ constexpr const char* kAttrHash = "atmolut.params_hash";
 constexpr const char* kAttrPrefix = "atmolut.";
 constexpr const char* kKindOpticalDepth = "optical_depth";
 constexpr const char* kKindScattering = "scattering";
+constexpr const char* kKindMultiple = "multiple";  // exact sets: orders >= 2, the scattering layout
 constexpr const char* kKindIrradiance = "irradiance";
 constexpr const char* kKindMultipleTransfer = "multiple_transfer";
 constexpr const char* kOpticalDepthParametrization =
@@ -187,7 +188,7 @@ const std::vector<std::string>& axis_names(const std::string& kind) {
   static const std::vector<std::string> optical_depth{"mu", "r"}, scattering{"nu", "mu_s", "mu", "r"},
       sun_angle{"mu_s", "r"}, none;
   if (kind == kKindOpticalDepth) return optical_depth;
-  if (kind == kKindScattering) return scattering;
+  if (kind == kKindScattering || kind == kKindMultiple) return scattering;
   if (kind == kKindIrradiance || kind == kKindMultipleTransfer) return sun_angle;
   return none;
 }
@@ -372,20 +373,28 @@ void check_writable_values(const std::vector<float>& texels, const std::string& 
     if (!std::isfinite(v) || v < 0.0f) fail(path, "refusing to write a value that is not finite and >= 0");
 }
 
-// The scattering table's sizes the parameters ask for; r is 1 for a table of one altitude.
-ScatteringSizes expected_scattering_sizes(const AtmosphereParams& params, bool one_altitude) {
+// The sizes the parameters ask for of a 4D table of `kind` ("scattering" or "multiple"); r is 1
+// for a table of one altitude.
+ScatteringSizes expected_scattering_sizes(const AtmosphereParams& params, bool one_altitude, const std::string& kind) {
+  if (kind == kKindMultiple) return multiple_table_sizes(params, one_altitude);
   return {params.luts.scattering_nu, params.luts.scattering_mu_s, params.luts.scattering_mu,
           one_altitude ? 1 : params.luts.scattering_r};
 }
 
-void check_scattering_matches(const ScatteringLut& lut, const AtmosphereParams& params, const std::string& path) {
+void check_scattering_matches(const ScatteringLut& lut, const AtmosphereParams& params, const std::string& path,
+                              const std::string& kind = kKindScattering) {
   const ScatteringDomain& d = lut.domain();
-  const Axes want = scattering_axes(expected_scattering_sizes(params, d.r_min == d.r_max));
+  const Axes want = scattering_axes(expected_scattering_sizes(params, d.r_min == d.r_max, kind));
   if (scattering_axes(lut.sizes()) != want)
     fail(path, "refusing to write axes " + axes_text(scattering_axes(lut.sizes())) +
                    " for parameters that ask for " + axes_text(want));
-  check_radii(d.bottom_radius, d.top_radius, params, path, "refusing to write a scattering table");
-  if (lut.quantities().empty()) fail(path, "refusing to write a scattering table that holds no quantity");
+  check_radii(d.bottom_radius, d.top_radius, params, path, "refusing to write a " + kind + " table");
+  if (lut.quantities().empty()) fail(path, "refusing to write a " + kind + " table that holds no quantity");
+  if (kind == kKindMultiple)
+    for (ScatteringQuantity q : lut.quantities())
+      if (q != ScatteringQuantity::multiple && q != ScatteringQuantity::multiple_mie)
+        fail(path, std::string("refusing to write quantity ") + quantity_name(q) +
+                       " into a multiple table (it holds multiple and multiple_mie)");
   for (size_t i = 1; i < lut.quantities().size(); ++i)
     if (!(lut.quantities()[i - 1] < lut.quantities()[i]))
       fail(path, "refusing to write quantities {" + join(quantity_names(lut.quantities())) +
@@ -435,11 +444,12 @@ void prepare_storage(PreparedTable& t, const std::vector<float>& texels, Storage
 }
 
 // `t` must stay where it is while its image is in use (image.values may point into it).
-void prepare_scattering(PreparedTable& t, const ScatteringLut& lut, const AtmosphereParams& params) {
+void prepare_scattering(PreparedTable& t, const ScatteringLut& lut, const AtmosphereParams& params,
+                        const std::string& kind = kKindScattering) {
   const ScatteringDomain& d = lut.domain();
-  t.file = kScatteringFile;
+  t.file = kind == kKindMultiple ? kMultipleFile : kScatteringFile;
   t.quantities = quantity_names(lut.quantities());
-  t.image.kind = kKindScattering;
+  t.image.kind = kind;
   t.image.axes = axes_text(scattering_axes(lut.sizes()));
   t.image.width = lut.width();
   t.image.height = lut.height();
@@ -801,7 +811,7 @@ EntryExpectation parse_entry(const Manifest& m, const ManifestLut& l) {
   const json& format = require_key(l.entry, "format", m.path, l.where);
   if (!format.is_string()) fail(m.path, "\"" + l.where + "format\" must be a string");
   e.format = format.get<std::string>();
-  if (l.kind == kKindScattering) {
+  if (l.kind == kKindScattering || l.kind == kKindMultiple) {
     const json& d = require_key(l.entry, "domain", m.path, l.where);
     for (const char* key : {"r_min", "r_max", "mu_s_min"})
       e.domain.emplace_back(key, entry_number(d, key, m.path, l.where + "domain."));
@@ -870,6 +880,8 @@ std::vector<std::pair<std::string, double>> scattering_domain_values(const Scatt
   return {{"r_min", d.r_min}, {"r_max", d.r_max}, {"mu_s_min", d.mu_s_min}};
 }
 
+ScatteringLut read_4d_exr(const std::string& path, const AtmosphereParams& params, const std::string& kind);
+
 LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
   const auto it = std::find_if(m.luts.begin(), m.luts.end(),
                                [](const ManifestLut& l) { return l.kind == kKindOpticalDepth; });
@@ -879,18 +891,18 @@ LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
   InScatterTables tables;
   std::set<std::string> seen;
   for (const ManifestLut& l : m.luts) {
-    const bool scattering = l.kind == kKindScattering;
+    const bool scattering = l.kind == kKindScattering || l.kind == kKindMultiple;
     const bool irradiance = l.kind == kKindIrradiance, transfer = l.kind == kKindMultipleTransfer;
     if (!scattering && !irradiance && !transfer) continue;  // a kind this build does not know
     if (!seen.insert(l.kind).second) fail(m.path, "lists more than one \"" + l.kind + "\" LUT");
     const EntryExpectation expected = parse_entry(m, l);
     const std::string path = (dir / l.file).string();
     if (scattering) {
-      ScatteringLut table = read_scattering_exr(path, m.params);
+      ScatteringLut table = read_4d_exr(path, m.params, l.kind);
       check_against_entry(expected, scattering_axes(table.sizes()),
                           quantity_channels(quantity_names(table.quantities())), m.params.luts.format,
                           scattering_domain_values(table.domain()), path);
-      tables.scattering = std::move(table);
+      (l.kind == kKindMultiple ? tables.multiple : tables.scattering) = std::move(table);
     } else {
       const SunAngleTableKind kind = irradiance ? SunAngleTableKind::sky_irradiance : SunAngleTableKind::multiple_transfer;
       SunAngleTable table = read_sun_angle_exr(path, m.params, kind);
@@ -1154,11 +1166,13 @@ void write_scattering_exr(const ScatteringLut& lut, const AtmosphereParams& para
   write_prepared(t, params, path);
 }
 
-ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParams& params) {
+namespace {
+
+ScatteringLut read_4d_exr(const std::string& path, const AtmosphereParams& params, const std::string& kind) {
   const std::unique_ptr<Imf::InputFile> in = open_exr(path);
   return reading(path, [&] {
     const LutFileInfo info = info_from_header(in->header(), path);
-    check_version_and_kind(info, kKindScattering, path);
+    check_version_and_kind(info, kind, path);
     const Axes axes = checked_axes(info, path);
     const ScatteringSizes sizes{axes[0].second, axes[1].second, axes[2].second, axes[3].second};
     if (std::int64_t(sizes.nu) * sizes.mu_s != info.width || std::int64_t(sizes.r) * sizes.mu != info.height)
@@ -1170,9 +1184,13 @@ ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParam
     domain.r_min = required_value(info, "r_min", path);
     domain.r_max = required_value(info, "r_max", path);
     domain.mu_s_min = required_value(info, "mu_s_min", path);
-    const Axes want = scattering_axes(expected_scattering_sizes(params, domain.r_min == domain.r_max));
+    const Axes want = scattering_axes(expected_scattering_sizes(params, domain.r_min == domain.r_max, kind));
     if (axes != want) fail(path, "axes " + info.axes + ", but the parameters ask for " + axes_text(want));
     const std::vector<ScatteringQuantity> quantities = quantities_from_channels(info, path);
+    if (kind == kKindMultiple)
+      for (ScatteringQuantity q : quantities)
+        if (q != ScatteringQuantity::multiple && q != ScatteringQuantity::multiple_mie)
+          fail(path, std::string("channel ") + quantity_name(q) + ".R in a multiple table (it holds multiple and multiple_mie)");
     const std::vector<std::string> names = quantity_names(quantities);
     check_pixel_type(in->header(), params.luts.format, path);
     check_hash(info, params, path);
@@ -1192,6 +1210,23 @@ ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParam
       fail(path, e.what());
     }
   });
+}
+
+}  // namespace
+
+ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParams& params) {
+  return read_4d_exr(path, params, kKindScattering);
+}
+
+void write_multiple_exr(const ScatteringLut& lut, const AtmosphereParams& params, const std::string& path) {
+  check_scattering_matches(lut, params, path, kKindMultiple);
+  PreparedTable t;
+  prepare_scattering(t, lut, params, kKindMultiple);
+  write_prepared(t, params, path);
+}
+
+ScatteringLut read_multiple_exr(const std::string& path, const AtmosphereParams& params) {
+  return read_4d_exr(path, params, kKindMultiple);
 }
 
 void write_sun_angle_exr(const SunAngleTable& table, const AtmosphereParams& params, const std::string& path) {
@@ -1253,6 +1288,11 @@ void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport&
     check_scattering_matches(*luts.scattering(), params, (folder / kScatteringFile).string());
     tables.push_back(std::make_unique<PreparedTable>());
     prepare_scattering(*tables.back(), *luts.scattering(), params);
+  }
+  if (luts.multiple()) {
+    check_scattering_matches(*luts.multiple(), params, (folder / kMultipleFile).string(), kKindMultiple);
+    tables.push_back(std::make_unique<PreparedTable>());
+    prepare_scattering(*tables.back(), *luts.multiple(), params, kKindMultiple);
   }
   const std::pair<const std::optional<SunAngleTable>*, SunAngleTableKind> sun_tables[] = {
       {&luts.irradiance(), SunAngleTableKind::sky_irradiance},
@@ -1319,13 +1359,15 @@ void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport&
       const PreparedTable& t = *tables[i];
       const std::uintmax_t disk = fs::file_size(staged[i]->tmp());
       json entry;
-      if (t.image.kind == kKindScattering) {
-        const ScatteringLut& s = *luts.scattering();
+      if (t.image.kind == kKindScattering || t.image.kind == kKindMultiple) {
+        const bool multiple = t.image.kind == kKindMultiple;
+        const ScatteringLut& s = multiple ? *luts.multiple() : *luts.scattering();
         const ScatteringDomain& d = s.domain();
         entry = table_entry(t, params, kScatteringParametrization, kScatteringLayout, disk);
         entry["domain"] = {{"r_min", d.r_min}, {"r_max", d.r_max}, {"mu_s_min", d.mu_s_min}};
-        entry["bake_seconds"] = record.single_seconds;
-        if (s.quantity_index(ScatteringQuantity::multiple) >= 0) entry["multiple_bake_seconds"] = record.multiple_seconds;
+        entry["bake_seconds"] = multiple ? record.multiple_seconds : record.single_seconds;
+        if (!multiple && s.quantity_index(ScatteringQuantity::multiple) >= 0)
+          entry["multiple_bake_seconds"] = record.multiple_seconds;
       } else {
         const bool irradiance = t.image.kind == kKindIrradiance;
         const SunAngleTable& s = irradiance ? *luts.irradiance() : *luts.multiple_transfer();
@@ -1374,7 +1416,7 @@ void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport&
     for (const auto& s : staged) s->commit();
     man.commit();
     // Tables of an earlier bake that this set lacks: the manifest no longer lists them.
-    for (const char* name : {kScatteringFile, kIrradianceFile, kMultipleTransferFile}) {
+    for (const char* name : {kScatteringFile, kMultipleFile, kIrradianceFile, kMultipleTransferFile}) {
       if (std::any_of(tables.begin(), tables.end(), [&](const auto& t) { return t->file == name; })) continue;
       const fs::path stale = folder / name;
       if (fs::is_regular_file(fs::symlink_status(stale, ec))) fs::remove(stale, ec);

@@ -69,12 +69,13 @@ bool LutSet::in_scattering_domain(double r, double mu_s) const {
 }
 
 Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
-  if (!tables_.scattering) return Rgb(0.0);
-  const int i = tables_.scattering->quantity_index(ScatteringQuantity::multiple);
-  const int j = tables_.scattering->quantity_index(ScatteringQuantity::multiple_mie);
+  const std::optional<ScatteringLut>& table = tables_.multiple ? tables_.multiple : tables_.scattering;
+  if (!table) return Rgb(0.0);
+  const int i = table->quantity_index(ScatteringQuantity::multiple);
+  const int j = table->quantity_index(ScatteringQuantity::multiple_mie);
   if (i < 0 && j < 0) return Rgb(0.0);
   Rgb q[4];
-  tables_.scattering->lookup(r, mu, mu_s, nu, ray_hits_ground, q);
+  table->lookup(r, mu, mu_s, nu, ray_hits_ground, q);
   Rgb out(0.0);
   if (i >= 0) out += q[i];
   if (j >= 0 && params_.mie) out += q[j] * detail::mie_mie_kernel(*params_.mie, nu);
@@ -84,6 +85,7 @@ Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray
 Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple) const {
   if (!tables_.scattering) return Rgb(0.0);
   Rgb out = detail::table_radiance(params_, *tables_.scattering, r, mu, mu_s, nu, ray_hits_ground);
+  if (tables_.multiple) return include_multiple ? out + table_multiple(r, mu, mu_s, nu, ray_hits_ground) : out;
   if (!include_multiple) out = glm::max(out - table_multiple(r, mu, mu_s, nu, ray_hits_ground), Rgb(0.0));
   return out;
 }
@@ -172,11 +174,23 @@ constexpr ScatteringSizes kOrdersGrid{8, 32, 128, 32};
 constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};
 constexpr int kTransferMuS = 32, kTransferR = 32;
 
+// Never more than 4 times finer than the stored table along an axis (small test bakes stay small).
+ScatteringSizes aux_grid_sizes(const ScatteringSizes& grid, const LutSizes& ls) {
+  return {std::min(grid.nu, 4 * ls.scattering_nu), std::min(grid.mu_s, 4 * ls.scattering_mu_s),
+          std::min(grid.mu, 4 * ls.scattering_mu), std::min(grid.r, std::max(4 * ls.scattering_r, 2))};
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
+
+ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude) {
+  ScatteringSizes s = aux_grid_sizes(kOrdersGrid, params.luts);
+  if (one_altitude) s.r = 1;
+  return s;
+}
 
 LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
   validate(params);
@@ -208,10 +222,8 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
   aux.mu_s_min = std::cos(std::min(180.0, scene.max_sun_zenith_deg + reach_deg) * std::numbers::pi / 180.0);
   // Coarser than the stored table (multiple scattering is smooth), and never more than 4 times
   // finer than it along an axis (small test bakes stay small).
-  const ScatteringSizes& grid = scene.multiple_scattering == MultipleScattering::exact ? kOrdersGrid : kIrradianceGrid;
-  const LutSizes& ls = params.luts;
-  const ScatteringSizes aux_sizes{std::min(grid.nu, 4 * ls.scattering_nu), std::min(grid.mu_s, 4 * ls.scattering_mu_s),
-                                  std::min(grid.mu, 4 * ls.scattering_mu), std::min(grid.r, std::max(4 * ls.scattering_r, 2))};
+  const ScatteringSizes aux_sizes =
+      aux_grid_sizes(scene.multiple_scattering == MultipleScattering::exact ? kOrdersGrid : kIrradianceGrid, params.luts);
   const int transfer_mu_s = std::min(kTransferMuS, 2 * params.luts.scattering_mu_s);
   const int transfer_r = std::min(kTransferR, 2 * params.luts.scattering_r);
 
@@ -238,11 +250,20 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
       break;
     }
   }
+  if (aux_table) {
+    // The orders resampled onto the declared cameras and suns at the orders' own resolution:
+    // folded into the scattering table's 4 nu x 16 mu_s texels, the twilight (where the light
+    // of the orders falls by decades over a few degrees of sun) lost up to 6 % on earth's
+    // 72 Monte Carlo views; at 8 x 32, 2.8 %.
+    detail::MultipleSource orders;
+    orders.table = &*aux_table;
+    tables.multiple = detail::bake_scattering(base, fine, multiple_table_sizes(params, fine.r_min == fine.r_max), orders,
+                                              options, "multiple scattering", false);
+  }
   tables.record.multiple_seconds = seconds_since(t0);
   t0 = clock::now();
   detail::MultipleSource source;
-  if (aux_table) source.table = &*aux_table;
-  else if (tables.multiple_transfer) source.transfer = &*tables.multiple_transfer;
+  if (!aux_table && tables.multiple_transfer) source.transfer = &*tables.multiple_transfer;
   tables.scattering = detail::bake_scattering(base, fine, fine_sizes, source, options, "scattering");
   tables.record.single_seconds = seconds_since(t0);
   t0 = clock::now();
@@ -274,10 +295,12 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
     // Rounded here exactly as the file will hold them (power-of-two scale per quantity), so a
     // set in memory and the same set loaded back evaluate identically.
     std::vector<double> scales;
-    std::vector<float> texels = tables.scattering->texels();
-    detail::round_quantities_to_half(texels, int(tables.scattering->quantities().size()), scales);
-    tables.scattering = ScatteringLut(tables.scattering->domain(), tables.scattering->sizes(),
-                                      tables.scattering->quantities(), std::move(texels));
+    for (std::optional<ScatteringLut>* t : {&tables.scattering, &tables.multiple}) {
+      if (!*t) continue;
+      std::vector<float> texels = (*t)->texels();
+      detail::round_quantities_to_half(texels, int((*t)->quantities().size()), scales);
+      **t = ScatteringLut((*t)->domain(), (*t)->sizes(), (*t)->quantities(), std::move(texels));
+    }
     for (std::optional<SunAngleTable>* t : {&tables.irradiance, &tables.multiple_transfer}) {
       if (!*t) continue;
       std::vector<float> v = (*t)->texels();

@@ -498,12 +498,13 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
 }
 
 ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
-                              const MultipleSource& multiple, const BakeOptions& options, const char* stage) {
+                              const MultipleSource& multiple, const BakeOptions& options, const char* stage,
+                              bool with_single) {
   const AtmosphereParams& p = base.params();
   const double R_g = p.bottom_radius;
   std::vector<ScatteringQuantity> quantities;
-  if (p.rayleigh) quantities.push_back(ScatteringQuantity::rayleigh);
-  if (p.mie) quantities.push_back(ScatteringQuantity::mie);
+  if (with_single && p.rayleigh) quantities.push_back(ScatteringQuantity::rayleigh);
+  if (with_single && p.mie) quantities.push_back(ScatteringQuantity::mie);
   const bool with_multiple = multiple.transfer || multiple.table;
   if (with_multiple) quantities.push_back(ScatteringQuantity::multiple);
   const int source_mie = multiple.table ? multiple.table->quantity_index(ScatteringQuantity::multiple_mie) : -1;
@@ -558,7 +559,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     for (size_t k = 0; k < nodes.size(); ++k) {
       const double w_r = nodes[k].weight * dens[k][ComponentId::rayleigh];
       const double w_m = nodes[k].weight * dens[k][ComponentId::mie];
-      for (int j = 0; j < texel_count; ++j) {
+      for (int j = 0; j < texel_count && with_single; ++j) {
         if (edge_inside[j]) continue;
         const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
         if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
@@ -579,9 +580,9 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       const double mu_s = mu_s_of[j], nu = nu_of[j];
       float* out = &texels[(size_t(y) * width + j) * nq * 3];
       PhaseFreeSingle single;
-      if (edge_inside[j]) {
+      if (with_single && edge_inside[j]) {
         single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
-      } else {
+      } else if (with_single) {
         if (p.rayleigh) single.rayleigh = sr[j] * p.rayleigh->scattering;
         if (p.mie) single.mie = sm[j] * p.mie->scattering;
       }
@@ -597,8 +598,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         for (int c = 0; c < 3; ++c) out[q * 3 + c] = static_cast<float>(std::max(v[c] * row.scale, 0.0));
         ++q;
       };
-      if (p.rayleigh) put(single.rayleigh);
-      if (p.mie) put(single.mie);
+      if (with_single && p.rayleigh) put(single.rayleigh);
+      if (with_single && p.mie) put(single.mie);
       if (with_multiple) put(ms[j]);
       if (source_mie >= 0) put(ms_mie);
     }

@@ -39,10 +39,11 @@ struct MultipleSource {
   const ScatteringLut* table = nullptr;     // exact: resample this table's `multiple`
 };
 
-// The 4D table over `domain` at `sizes`: rayleigh and mie where modelled, multiple where a source
-// is given.
+// The 4D table over `domain` at `sizes`: rayleigh and mie where modelled (unless !with_single),
+// multiple (and multiple_mie) where a source is given.
 ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
-                              const MultipleSource& multiple, const BakeOptions& options, const char* stage);
+                              const MultipleSource& multiple, const BakeOptions& options, const char* stage,
+                              bool with_single = true);
 
 // Orders of scattering 2..: returns a table on `domain`/`sizes` holding rayleigh, mie and
 // multiple (the sum of orders >= 2). orders = 0: until an order adds < 0.1 % of the total

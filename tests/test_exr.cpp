@@ -818,7 +818,9 @@ void expect_same_tables(const LutSet& original, const LutSet& loaded, bool half)
   ASSERT_EQ(original.scattering().has_value(), loaded.scattering().has_value());
   ASSERT_EQ(original.irradiance().has_value(), loaded.irradiance().has_value());
   ASSERT_EQ(original.multiple_transfer().has_value(), loaded.multiple_transfer().has_value());
+  ASSERT_EQ(original.multiple().has_value(), loaded.multiple().has_value());
   if (original.scattering()) expect_same_scattering(*original.scattering(), *loaded.scattering(), half);
+  if (original.multiple()) expect_same_scattering(*original.multiple(), *loaded.multiple(), half);
   if (original.irradiance()) expect_same_sun_table(*original.irradiance(), *loaded.irradiance(), half);
   if (original.multiple_transfer())
     expect_same_sun_table(*original.multiple_transfer(), *loaded.multiple_transfer(), half);
@@ -1505,6 +1507,52 @@ TEST_F(InScatterExrTest, ManifestWithoutModelledLoads) {
   EXPECT_EQ(loaded.record().optical_depth_seconds, 0.75);
 }
 
+
+// An exact set's orders of scattering are a table of their own (multiple.exr), the scattering
+// table's layout at multiple_table_sizes: it round-trips, the manifest lists it, and a file
+// whose axes or quantities do not fit is refused with its name.
+TEST_F(InScatterExrTest, MultipleTableRoundTrips) {
+  for (StorageFormat format : {StorageFormat::float32, StorageFormat::float16}) {
+    const AtmosphereParams p = inscatter_params(format);
+    InScatterTables t = all_tables(p);
+    t.scattering = make_scattering(p, {ScatteringQuantity::rayleigh, ScatteringQuantity::mie});
+    const ScatteringSizes z = multiple_table_sizes(p, false);
+    EXPECT_EQ(z.nu, std::min(8, 4 * p.luts.scattering_nu));
+    EXPECT_EQ(z.mu_s, std::min(32, 4 * p.luts.scattering_mu_s));
+    const size_t texels = size_t(z.nu) * size_t(z.mu_s) * size_t(z.mu) * size_t(z.r);
+    t.multiple = ScatteringLut(t.scattering->domain(), z, {ScatteringQuantity::multiple, ScatteringQuantity::multiple_mie},
+                               pattern_texels(texels, 2));
+    const LutSet set = inscatter_set(p, std::move(t));
+    const fs::path d = dir_ / (format == StorageFormat::float16 ? "multiple16" : "multiple32");
+    write_lut_set(set, d.string());
+    ASSERT_TRUE(fs::is_regular_file(d / kMultipleFile));
+    const LutSet loaded = load_lut_set(d.string());
+    expect_same_tables(set, loaded, format == StorageFormat::float16);
+    const LutFileInfo info = read_lut_file_info((d / kMultipleFile).string());
+    EXPECT_EQ(info.kind, "multiple");
+    EXPECT_EQ(info.axes, "nu=" + std::to_string(z.nu) + ",mu_s=" + std::to_string(z.mu_s) + ",mu=" + std::to_string(z.mu) +
+                             ",r=" + std::to_string(z.r));
+    const json m = read_json(d / kManifestFile);
+    bool listed = false;
+    for (const json& l : m["luts"])
+      if (l["file"] == kMultipleFile) {
+        listed = true;
+        EXPECT_EQ(l["kind"], "multiple");
+        EXPECT_EQ(l["channels"].size(), 6u);
+        EXPECT_EQ(l["axes"]["mu_s"], z.mu_s);
+        EXPECT_EQ(l["bytes_on_disk"], fs::file_size(d / kMultipleFile));
+      }
+    EXPECT_TRUE(listed);
+    // The single-file API, and a file of the scattering table's sizes is refused.
+    const fs::path f = d / "alone.exr";
+    write_multiple_exr(*set.multiple(), p, f.string());
+    expect_same_scattering(*set.multiple(), read_multiple_exr(f.string(), p), format == StorageFormat::float16);
+    EXPECT_CONTAINS(error_of([&] { write_multiple_exr(*set.scattering(), p, f.string()); }), "refusing to write");
+    EXPECT_CONTAINS(error_of([&] { read_scattering_exr(f.string(), p); }), "wrong kind");
+    rewrite_exr(d / kMultipleFile, set_string("atmolut.axes", "nu=4,mu_s=8,mu=16,r=6"));
+    EXPECT_CONTAINS(load_error(d, d / kMultipleFile), "axes nu=4,mu_s=8,mu=16,r=6");
+  }
+}
 
 // Order 2's kernel-free Mie-by-Mie light (multiple_mie) is a fourth quantity of the scattering
 // table: it round-trips with the others, after them in the file, and the manifest says what it is.

@@ -132,19 +132,21 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 
 #ifdef ATMOLUT_LONG_TESTS
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.025, 0.06, 0.16, 0.6}, Bounds{"mars", 0.045, 0.075, 0.5, 1.0},
+                         ::testing::Values(Bounds{"earth", 0.015, 0.032, 0.16, 0.6}, Bounds{"mars", 0.045, 0.055, 0.5, 1.0},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 4.7e-2 max 9.2e-2, fast p95 0.151 max 0.559 (0.18 and 0.58 with Hillaire's
-// geometric series); mars exact p95 4.8e-2 max 7.5e-2 (6.4e-2 and 0.136 with 16 density
-// azimuths, 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.461
-// max 0.90 (0.45 and 0.90 with the series). The
-// issue's targets (exact 1 % p95, 2 % max; fast 5 % p95) are not met: the errors sit in twilight
-// (the 4D table's azimuth and sun axes there) and, for mars, the horizon band.
+// earth exact p95 3.0e-2 max 4.4e-2 (4.7e-2 and 9.2e-2 with the orders folded into the scattering
+// table's 4 nu x 16 mu_s texels), fast p95 0.151 max 0.559 (0.18 and 0.58 with Hillaire's
+// geometric series); mars exact p95 4.5e-2 max 6.4e-2 (6.4e-2 and 0.136 with 16 density
+// azimuths and the folded orders, 0.147 and 0.34 before orders 2 and 3 got their Mie product
+// kernels), fast p95 0.461 max 0.90 (0.45 and 0.90 with the series). The
+// issue's targets (exact 1 % p95, 2 % max; fast 5 % p95) are not met: earth's errors sit in
+// twilight, mars's in the horizon band at the ground (its dust's forward peak), and fast's are
+// its isotropic phase.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.055, 0.105, 0.17, 0.62}, Bounds{"mars", 0.055, 0.085, 0.5, 1.0}),
+                         ::testing::Values(Bounds{"earth", 0.035, 0.05, 0.17, 0.62}, Bounds{"mars", 0.05, 0.075, 0.5, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 

@@ -341,6 +341,27 @@ TEST(InScatter, SceneBakesOnlyWhatItDeclares) {
     const ViewRay ray = view_ray_from_angles(p.bottom_radius, 0.0, 60.0 * kDeg, 40.0 * kDeg, 1.0, -1.0);
     const Rgb a = luts.sky(ray).radiance, b = full.sky(ray).radiance;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 0.03 * b[c]);
+    EXPECT_FALSE(luts.multiple());
+  }
+  // exact: the orders in a table of their own at the orders' grid, over the declared domain; the
+  // scattering table keeps single scattering only.
+  p.scene.multiple_scattering = MultipleScattering::exact;
+  p.scene.orders = 2;
+  {
+    const LutSet luts = bake(p);
+    EXPECT_EQ(luts.scattering()->quantities(), std::vector<ScatteringQuantity>{ScatteringQuantity::rayleigh});
+    ASSERT_TRUE(luts.multiple());
+    EXPECT_EQ(luts.multiple()->quantities(), std::vector<ScatteringQuantity>{ScatteringQuantity::multiple});
+    const ScatteringSizes z = luts.multiple()->sizes(), want = multiple_table_sizes(p, true);
+    EXPECT_EQ(z.nu, want.nu);
+    EXPECT_EQ(z.mu_s, want.mu_s);
+    EXPECT_EQ(z.mu, want.mu);
+    EXPECT_EQ(z.r, 1);
+    EXPECT_EQ(luts.multiple()->domain().r_min, luts.scattering()->domain().r_min);
+    EXPECT_EQ(luts.multiple()->domain().mu_s_min, luts.scattering()->domain().mu_s_min);
+    const ViewRay ray = view_ray_from_angles(p.bottom_radius, 0.0, 60.0 * kDeg, 40.0 * kDeg, 1.0, -1.0);
+    const Rgb all = luts.sky(ray).radiance, single = luts.sky(ray, glm::dvec3(0.0), false).radiance;
+    for (int c = 0; c < 3; ++c) EXPECT_GT(all[c], single[c] * 1.01);
   }
   p.ozone.reset();
   p.rayleigh.reset();

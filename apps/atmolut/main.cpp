@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
         std::printf("; scattering %dx%dx%dx%d (nu, mu_s, mu, r) %.2f s; multiple scattering %s", z.nu, z.mu_s, z.mu, z.r,
                     rec.single_seconds, rec.multiple_scattering.c_str());
         if (rec.multiple_scattering == "exact") std::printf(" (%d orders)", rec.orders);
+        if (luts.multiple()) {
+          const ScatteringSizes& m = luts.multiple()->sizes();
+          std::printf(", table %dx%dx%dx%d", m.nu, m.mu_s, m.mu, m.r);
+        }
         std::printf(" %.2f s; irradiance %.2f s", rec.multiple_seconds, rec.irradiance_seconds);
       }
       if (report.error_rays > 0)

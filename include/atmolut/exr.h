@@ -33,7 +33,7 @@ struct BakeReport {
 struct LutFileInfo {
   std::string path;
   int format_version = 0;
-  std::string kind;                   // "optical_depth", "scattering", "irradiance", "multiple_transfer"
+  std::string kind;                   // "optical_depth", "scattering", "multiple", "irradiance", "multiple_transfer"
   std::string axes;                   // e.g. "mu=256,r=256", "nu=8,mu_s=32,mu=128,r=32"
   std::string params_hash;            // 16 hex digits
   int width = 0, height = 0;
@@ -47,6 +47,7 @@ struct LutFileInfo {
 // File names inside a baked folder.
 inline constexpr const char* kOpticalDepthFile = "optical_depth.exr";
 inline constexpr const char* kScatteringFile = "scattering.exr";
+inline constexpr const char* kMultipleFile = "multiple.exr";  // exact sets: orders >= 2 (multiple_table_sizes)
 inline constexpr const char* kIrradianceFile = "irradiance.exr";
 inline constexpr const char* kMultipleTransferFile = "multiple_transfer.exr";
 inline constexpr const char* kManifestFile = "manifest.json";
@@ -70,6 +71,10 @@ void write_scattering_exr(const ScatteringLut& lut, const AtmosphereParams& para
 // radii). The quantities are those the file holds; r must be params.luts.scattering_r, or 1 when
 // the file's domain is one altitude.
 ScatteringLut read_scattering_exr(const std::string& path, const AtmosphereParams& params);
+// An exact set's multiple-scattering table (kind "multiple"): the scattering table's layout and
+// parametrization, quantities multiple and multiple_mie, sizes multiple_table_sizes(params).
+void write_multiple_exr(const ScatteringLut& lut, const AtmosphereParams& params, const std::string& path);
+ScatteringLut read_multiple_exr(const std::string& path, const AtmosphereParams& params);
 
 // Writes one 2D table over (r, mu_s) (kind "irradiance" or "multiple_transfer" as table.kind()
 // says; axes "mu_s=..,r=..", width = mu_s texels, height = r texels; channels "<kind>.R/G/B";

@@ -14,11 +14,19 @@ namespace atmolut {
 
 // The in-scatter tables of a set; which are present follows what the scene declared.
 struct InScatterTables {
-  std::optional<ScatteringLut> scattering;              // single (rayleigh, mie) and multiple, 4D
+  std::optional<ScatteringLut> scattering;              // single (rayleigh, mie), and fast's multiple, 4D
+  // exact mode: orders >= 2 (multiple, multiple_mie), 4D over the same domain at the orders'
+  // grid (multiple_table_sizes), finer in nu and mu_s than `scattering`, which twilight needs.
+  std::optional<ScatteringLut> multiple;
   std::optional<SunAngleTable> irradiance;              // sky irradiance on a horizontal surface
   std::optional<SunAngleTable> multiple_transfer;       // fast mode: Psi_ms over (r, mu_s)
   BakeRecord record;
 };
+
+// The sizes of an exact set's multiple-scattering table: the orders of scattering's grid,
+// 8 (nu) x 32 (mu_s) x 128 (mu) x 32 (r), never more than 4 times the scattering table's along an
+// axis (small test bakes stay small); r is 1 for a table of one altitude.
+ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude);
 
 class LutSet {
  public:
@@ -32,6 +40,7 @@ class LutSet {
   // bakes goes through. 0 below 1.6e-38.
   Rgb transmittance_of(const Columns& columns) const;
   const std::optional<ScatteringLut>& scattering() const { return tables_.scattering; }
+  const std::optional<ScatteringLut>& multiple() const { return tables_.multiple; }
   const std::optional<SunAngleTable>& irradiance() const { return tables_.irradiance; }
   const std::optional<SunAngleTable>& multiple_transfer() const { return tables_.multiple_transfer; }
   const BakeRecord& record() const { return tables_.record; }
