@@ -169,8 +169,14 @@ Rgb LutSet::sky_irradiance(double r, double mu_s) const {
 namespace {
 
 // The full-shell grid the orders of scattering run on (exact), or that the irradiance is taken
-// from (fast, none: it needs little). test_multiple measures what it costs and buys.
-constexpr ScatteringSizes kOrdersGrid{8, 32, 128, 32};
+// from (fast, none: it needs little). test_multiple measures what it costs and buys. The orders'
+// sun axis has 64 texels: each order's ray integral reads the last one's density along the ray,
+// where in twilight the sun's cosine sweeps across texels over which the light falls by
+// decades; with 32, earth's 72 Monte Carlo views measured p95 1.3 %, max 2.8 %, with 64 0.85 %
+// and 1.7 % (mars 4.1 and 4.8 %, 2.1 and 7.0 %: one view, order 2 in blue facing a set sun, went
+// from 9 % to 12 % too bright). Storing the result at 32 loses nothing more (kMultipleTableGrid).
+constexpr ScatteringSizes kOrdersGrid{8, 64, 128, 32};
+constexpr ScatteringSizes kMultipleTableGrid{8, 32, 128, 32};
 constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};
 constexpr int kTransferMuS = 32, kTransferR = 32;
 
@@ -187,7 +193,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude) {
-  ScatteringSizes s = aux_grid_sizes(kOrdersGrid, params.luts);
+  ScatteringSizes s = aux_grid_sizes(kMultipleTableGrid, params.luts);
   if (one_altitude) s.r = 1;
   return s;
 }
@@ -251,10 +257,10 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
     }
   }
   if (aux_table) {
-    // The orders resampled onto the declared cameras and suns at the orders' own resolution:
-    // folded into the scattering table's 4 nu x 16 mu_s texels, the twilight (where the light
-    // of the orders falls by decades over a few degrees of sun) lost up to 6 % on earth's
-    // 72 Monte Carlo views; at 8 x 32, 2.8 %.
+    // The orders resampled onto the declared cameras and suns at multiple_table_sizes: folded
+    // into the scattering table's 4 nu x 16 mu_s texels, the twilight (where the light of the
+    // orders falls by decades over a few degrees of sun) lost up to 5.5 % on earth's 72 Monte
+    // Carlo views; at 8 x 32, 2.8 % (orders on 32 mu_s texels; 1.7 % on 64).
     detail::MultipleSource orders;
     orders.table = &*aux_table;
     tables.multiple = detail::bake_scattering(base, fine, multiple_table_sizes(params, fine.r_min == fine.r_max), orders,

@@ -15,17 +15,17 @@ namespace atmolut {
 // The in-scatter tables of a set; which are present follows what the scene declared.
 struct InScatterTables {
   std::optional<ScatteringLut> scattering;              // single (rayleigh, mie), and fast's multiple, 4D
-  // exact mode: orders >= 2 (multiple, multiple_mie), 4D over the same domain at the orders'
-  // grid (multiple_table_sizes), finer in nu and mu_s than `scattering`, which twilight needs.
+  // exact mode: orders >= 2 (multiple, multiple_mie), 4D over the same domain at
+  // multiple_table_sizes, finer in nu and mu_s than `scattering`, which twilight needs.
   std::optional<ScatteringLut> multiple;
   std::optional<SunAngleTable> irradiance;              // sky irradiance on a horizontal surface
   std::optional<SunAngleTable> multiple_transfer;       // fast mode: Psi_ms over (r, mu_s)
   BakeRecord record;
 };
 
-// The sizes of an exact set's multiple-scattering table: the orders of scattering's grid,
-// 8 (nu) x 32 (mu_s) x 128 (mu) x 32 (r), never more than 4 times the scattering table's along an
-// axis (small test bakes stay small); r is 1 for a table of one altitude.
+// The sizes of an exact set's multiple-scattering table: 8 (nu) x 32 (mu_s) x 128 (mu) x 32 (r)
+// (the orders of scattering run on 8 x 64 x 128 x 32), never more than 4 times the scattering
+// table's along an axis (small test bakes stay small); r is 1 for a table of one altitude.
 ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude);
 
 class LutSet {
