@@ -135,7 +135,7 @@ class SunAngleTable {
 // What a bake modelled and what it cost, for the manifest.
 struct BakeRecord {
   std::string multiple_scattering = "none";  // "none" | "fast" | "exact"
-  int orders = 1;                             // scattering orders in the tables (fast: "geometric series" = 0)
+  int orders = 1;                             // scattering orders in the tables (fast, isotropic transfer: 0)
   double optical_depth_seconds = 0.0, single_seconds = 0.0, multiple_seconds = 0.0, irradiance_seconds = 0.0;
 };
 
