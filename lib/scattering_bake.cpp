@@ -692,6 +692,8 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   };
   std::vector<float> sum_mie;  // order 2's Mie-by-Mie light without its kernel (split_mie)
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
+  std::vector<float> psi_last(psi.size(), 0.0f);  // the last order's part of psi
+  Rgb added_before(0.0);
   for (int n = 2; n <= max_order; ++n) {
     // The light of order n - 1 arriving at radius r from direction dir (looking along it), and,
     // from below, the ground's reflection of the irradiance of order n - 2.
@@ -848,7 +850,10 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           for (const Direction& dir : dirs) {
             mean += incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));
           }
-          for (int c = 0; c < 3; ++c) psi[(size_t(ri) * transfer_mu_s + mi) * 3 + c] += static_cast<float>(mean[c]);
+          for (int c = 0; c < 3; ++c) {
+            psi[(size_t(ri) * transfer_mu_s + mi) * 3 + c] += static_cast<float>(mean[c]);
+            psi_last[(size_t(ri) * transfer_mu_s + mi) * 3 + c] = static_cast<float>(mean[c]);
+          }
         }
       });
     }
@@ -899,6 +904,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     for (int c = 0; c < 3; ++c)
       if (added[c] > 1e-3 * total[c]) small = false;
     if (orders == 0 && small) break;
+    if (orders == 0 && n == max_order && n > 3) {
+      // auto did not converge by the cap (an optically thick atmosphere): the rest as a
+      // geometric series of the last order, with the table-wide ratio of the last two orders
+      // per channel, by then the transfer's leading eigenvalue (Hillaire's series, late).
+      for (int c = 0; c < 3; ++c) {
+        const double q = added_before[c] > 0.0 ? std::clamp(added[c] / added_before[c], 0.0, 0.99) : 0.0;
+        const double tail = q / (1.0 - q);
+        for (size_t i = 0; i < texel_count; ++i) sum[i * 3 + c] += float(tail * previous.texels()[i * 3 * previous.quantities().size() + c]);
+        for (size_t i = 0; i < psi.size() / 3; ++i) psi[i * 3 + c] += float(tail * psi_last[i * 3 + c]);
+      }
+    }
+    added_before = added;
     if (n == max_order) break;
     // Ground irradiance of this order, for the reflection in order n + 2.
     std::vector<Rgb> e_n =
