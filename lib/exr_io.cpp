@@ -373,6 +373,13 @@ void check_writable_values(const std::vector<float>& texels, const std::string& 
     if (!std::isfinite(v) || v < 0.0f) fail(path, "refusing to write a value that is not finite and >= 0");
 }
 
+// The quantity of `quantities` that a multiple table (orders >= 2 only) cannot hold, if any.
+std::optional<ScatteringQuantity> not_an_order(const std::vector<ScatteringQuantity>& quantities) {
+  for (ScatteringQuantity q : quantities)
+    if (q != ScatteringQuantity::multiple && q != ScatteringQuantity::multiple_mie) return q;
+  return std::nullopt;
+}
+
 // The sizes the parameters ask for of a 4D table of `kind` ("scattering" or "multiple"); r is 1
 // for a table of one altitude.
 ScatteringSizes expected_scattering_sizes(const AtmosphereParams& params, bool one_altitude, const std::string& kind) {
@@ -391,10 +398,9 @@ void check_scattering_matches(const ScatteringLut& lut, const AtmosphereParams& 
   check_radii(d.bottom_radius, d.top_radius, params, path, "refusing to write a " + kind + " table");
   if (lut.quantities().empty()) fail(path, "refusing to write a " + kind + " table that holds no quantity");
   if (kind == kKindMultiple)
-    for (ScatteringQuantity q : lut.quantities())
-      if (q != ScatteringQuantity::multiple && q != ScatteringQuantity::multiple_mie)
-        fail(path, std::string("refusing to write quantity ") + quantity_name(q) +
-                       " into a multiple table (it holds multiple and multiple_mie)");
+    if (const auto q = not_an_order(lut.quantities()))
+      fail(path, std::string("refusing to write quantity ") + quantity_name(*q) +
+                     " into a multiple table (it holds multiple and multiple_mie)");
   for (size_t i = 1; i < lut.quantities().size(); ++i)
     if (!(lut.quantities()[i - 1] < lut.quantities()[i]))
       fail(path, "refusing to write quantities {" + join(quantity_names(lut.quantities())) +
@@ -1188,9 +1194,8 @@ ScatteringLut read_4d_exr(const std::string& path, const AtmosphereParams& param
     if (axes != want) fail(path, "axes " + info.axes + ", but the parameters ask for " + axes_text(want));
     const std::vector<ScatteringQuantity> quantities = quantities_from_channels(info, path);
     if (kind == kKindMultiple)
-      for (ScatteringQuantity q : quantities)
-        if (q != ScatteringQuantity::multiple && q != ScatteringQuantity::multiple_mie)
-          fail(path, std::string("channel ") + quantity_name(q) + ".R in a multiple table (it holds multiple and multiple_mie)");
+      if (const auto q = not_an_order(quantities))
+        fail(path, std::string("channel ") + quantity_name(*q) + ".R in a multiple table (it holds multiple and multiple_mie)");
     const std::vector<std::string> names = quantity_names(quantities);
     check_pixel_type(in->header(), params.luts.format, path);
     check_hash(info, params, path);

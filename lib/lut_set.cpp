@@ -9,6 +9,7 @@
 
 #include <glm/common.hpp>
 
+#include "atmolut/error.h"
 #include "atmolut/geometry.h"
 #include "fast_exp.h"
 #include "half_float.h"
@@ -20,6 +21,12 @@ namespace atmolut {
 
 LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables)
     : params_(std::move(params)), optical_depth_(std::move(optical_depth)), extinction_(params_), tables_(std::move(tables)) {
+  // The orders live in one table: the evaluation adds the multiple table's to the scattering
+  // table's radiance, so orders in both would be counted twice.
+  if (tables_.multiple && tables_.scattering &&
+      (tables_.scattering->quantity_index(ScatteringQuantity::multiple) >= 0 ||
+       tables_.scattering->quantity_index(ScatteringQuantity::multiple_mie) >= 0))
+    throw Error("LUT set: multiple scattering both in the scattering table and in the multiple table");
   for (int i = 0; i < kComponentCount; ++i)
     for (int c = 0; c < 3; ++c) extinction_lanes_[i][c] = static_cast<float>(extinction_.per_component[i][c]);
 }

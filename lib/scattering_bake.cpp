@@ -282,6 +282,11 @@ double mie_mie_kernel(const Component& mie, double nu) {
   return last->k[i0] * (1.0 - w) + last->k[i0 + 1] * w;
 }
 
+double geometric_tail_factor(double last_sum, double before_sum) {
+  const double q = before_sum > 0.0 ? std::clamp(last_sum / before_sum, 0.0, 0.99) : 0.0;
+  return q / (1.0 - q);
+}
+
 bool near_shadow(double r, double mu, double mu_s, double nu, double d) {
   // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) at the start,
   // the end or the closest approach of the segment. There a 4D table cannot follow the light: it
@@ -477,19 +482,13 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
     next.resize(texel_count * 3);
     if (*std::max_element(row_step.begin(), row_step.end()) < kOrderTolerance) break;
     if (order == kMaxOrder) {
-      // The ratio of the last two orders' light over the whole table, per channel: by now the
-      // leading eigenvalue of the transfer (a texel's own ratio can exceed 1 on the night side,
-      // where the light is still arriving).
       double sum_last[3] = {0.0, 0.0, 0.0}, sum_before[3] = {0.0, 0.0, 0.0};
       for (size_t i = 0; i < texel_count * 3; ++i) {
         sum_last[i % 3] += psi[i];
         sum_before[i % 3] += previous[i];
       }
-      for (size_t i = 0; i < texel_count * 3; ++i) {
-        const int c = int(i % 3);
-        const double q = sum_before[c] > 0.0 ? std::min(sum_last[c] / sum_before[c], 0.99) : 0.0;
-        total[i] += psi[i] * q / (1.0 - q);
-      }
+      for (size_t i = 0; i < texel_count * 3; ++i)
+        total[i] += psi[i] * geometric_tail_factor(sum_last[i % 3], sum_before[i % 3]);
     }
   }
   std::vector<float> texels(texel_count * 3);
@@ -518,8 +517,9 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     const TableRow row = table_row(domain, sizes, y);
     // The ray's nodes, densities and columns back to the camera do not depend on the sun: taken
     // once per row. A texel whose ray crosses the shadow's edge is integrated piece by piece.
+    // (A table that only resamples the orders integrates nothing along the ray: no nodes.)
     std::vector<RayNode> nodes;
-    add_graded_ray_nodes(p, row.r, row.mu, 0.0, row.d, ray_rule(), nodes, true);
+    if (with_single || multiple.transfer) add_graded_ray_nodes(p, row.r, row.mu, 0.0, row.d, ray_rule(), nodes, true);
     const Columns start = od.ray_start_column(row.r, row.mu, row.hits_ground);
     std::vector<double> r_t(nodes.size());
     std::vector<Columns> to_start(nodes.size()), dens(nodes.size());
@@ -548,6 +548,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       const int nu_i = j / sizes.mu_s, mu_s_i = j % sizes.mu_s;
       mu_s_of[j] = table_mu_s(domain, sizes, mu_s_i);
       nu_of[j] = table_nu(sizes, row.mu, mu_s_of[j], nu_i);
+      if (!with_single) continue;  // only single scattering is cut at the shadow's edge
       crossings.clear();
       add_shadow_crossings(R_g, row.r, row.mu, mu_s_of[j], nu_of[j], row.d, crossings);
       for (double t : crossings)
@@ -906,11 +907,9 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     if (orders == 0 && small) break;
     if (orders == 0 && n == max_order && n > 3) {
       // auto did not converge by the cap (an optically thick atmosphere): the rest as a
-      // geometric series of the last order, with the table-wide ratio of the last two orders
-      // per channel, by then the transfer's leading eigenvalue (Hillaire's series, late).
+      // geometric series of the last order (Hillaire's series, late).
       for (int c = 0; c < 3; ++c) {
-        const double q = added_before[c] > 0.0 ? std::clamp(added[c] / added_before[c], 0.0, 0.99) : 0.0;
-        const double tail = q / (1.0 - q);
+        const double tail = geometric_tail_factor(added[c], added_before[c]);
         for (size_t i = 0; i < texel_count; ++i) sum[i * 3 + c] += float(tail * previous.texels()[i * 3 * previous.quantities().size() + c]);
         for (size_t i = 0; i < psi.size() / 3; ++i) psi[i * 3 + c] += float(tail * psi_last[i * 3 + c]);
       }

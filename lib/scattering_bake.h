@@ -47,7 +47,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
 
 // Orders of scattering 2..: returns a table on `domain`/`sizes` holding rayleigh, mie and
 // multiple (the sum of orders >= 2). orders = 0: until an order adds < 0.1 % of the total
-// (at most 16). orders_done reports the highest order computed. transfer (if not null) receives
+// (at most 16; past those, the rest as geometric_tail_factor times the 16th). orders_done reports the highest order computed. transfer (if not null) receives
 // the direction-averaged source of orders >= 2 per unit scattering coefficient over (r, mu_s),
 // the exact counterpart of Hillaire's Psi_ms, on a table of transfer_mu_s x transfer_r texels.
 ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDomain& domain,
@@ -89,6 +89,12 @@ class PhaseProductKernel {
 // K(nu) of PhaseProductKernel(mie, mie), from a table of 1025 samples in sin(theta / 2) built
 // once per phase function (the evaluation multiplies the multiple_mie quantity by it).
 double mie_mie_kernel(const Component& mie, double nu);
+
+// The rest of a series of orders past the last computed one, as a geometric series: the factor
+// q / (1 - q) that multiplies the last order, q the ratio of the last two orders' light summed
+// over a table (by then the transfer's leading eigenvalue; a single texel's ratio can exceed 1
+// where light is still arriving), capped at 0.99.
+double geometric_tail_factor(double last_sum, double before_sum);
 
 // Whether the segment [0, d] of the ray passes within the twilight band: the sun's cosine below
 // 0.15 at its start, end or closest approach (every point behind the terminator is inside).

@@ -1551,6 +1551,10 @@ TEST_F(InScatterExrTest, MultipleTableRoundTrips) {
     EXPECT_CONTAINS(error_of([&] { read_scattering_exr(f.string(), p); }), "wrong kind");
     rewrite_exr(d / kMultipleFile, set_string("atmolut.axes", "nu=4,mu_s=8,mu=16,r=6"));
     EXPECT_CONTAINS(load_error(d, d / kMultipleFile), "axes nu=4,mu_s=8,mu=16,r=6");
+    // Orders in both tables would be counted twice: such a set is refused.
+    InScatterTables both = all_tables(p);  // its scattering table holds multiple
+    both.multiple = *set.multiple();
+    EXPECT_CONTAINS(error_of([&] { inscatter_set(p, std::move(both)); }), "both in the scattering table and in the multiple");
   }
 }
 

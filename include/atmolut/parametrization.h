@@ -3,9 +3,10 @@
 // to physical arguments. shaders/atmolut_parametrization.glsl implements the same functions with
 // the same names; tests hold the two equal.
 #include <algorithm>
-#include <cmath>
 
 #include <glm/vec2.hpp>
+
+#include "atmolut/geometry.h"
 
 namespace atmolut {
 
@@ -30,8 +31,8 @@ struct TransmittanceMuAxis {
   double texels_per_metre = 0.0;    // (n_mu - 1) / (d_max - d_min), 0 where the axis is one point
   double last = 0.0;                // n_mu - 1
   double position(double mu) const {
-    mu = std::clamp(mu, -1.0, 1.0);
-    const double d = -r * mu + std::sqrt(std::max(shell_rt2 + r * r * mu * mu, 0.0));
+    mu = clamp_cosine(mu);
+    const double d = -r * mu + safe_sqrt(shell_rt2 + r * r * mu * mu);
     return std::clamp((d - d_min) * texels_per_metre, 0.0, last);
   }
 };
