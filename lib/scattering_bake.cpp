@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "atmolut/geometry.h"
 #include "atmolut/parametrization.h"
@@ -24,8 +25,9 @@ constexpr double kPi = std::numbers::pi;
 // the quadrature well below the table's interpolation error (measured in test_scattering).
 constexpr int kRayNodes = 8;
 
-// Azimuths of the orders of scattering's directions about each point (bake_orders_of_scattering).
-constexpr int kDensityAzimuths = 24;
+// The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
+// and zenith nodes above and below the horizon.
+constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 8;
 
 const GaussLegendre& ray_rule() {
   static const GaussLegendre rule(kRayNodes);
@@ -47,16 +49,18 @@ Rgb scattering_coefficient(const AtmosphereParams& params, const Columns& densit
 // light of a sky lit by one sun, not a view's phase function), which is even in phi: only the
 // azimuths in (0, pi) are made, each with twice the weight. Their mirror images in the sun's
 // vertical plane would give the same values, so the sums are the same at half the cost.
+// ground_mu_per_part (if > 0): zenith nodes below the horizon, where they differ from above.
+// Directions come ring by ring (one zenith node, then its azimuths in order).
 struct Direction {
   double mu, sin_theta, cos_phi, sin_phi, weight;
   bool hits_ground;
 };
 void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_count, bool upper_hemisphere_only,
-                       bool even_in_azimuth, std::vector<Direction>& out) {
+                       bool even_in_azimuth, std::vector<Direction>& out, int ground_mu_per_part = 0) {
   const bool mirrored = even_in_azimuth && phi_count % 2 == 0;
   const int phi_made = mirrored ? phi_count / 2 : phi_count;
   const double phi_weight = (mirrored ? 2.0 : 1.0) * 2.0 * kPi / phi_count;
-  const GaussLegendre rule(mu_per_part);
+  const GaussLegendre sky_rule(mu_per_part), ground_rule(ground_mu_per_part > 0 ? ground_mu_per_part : mu_per_part);
   out.clear();
   const double mu_h = upper_hemisphere_only ? 0.0 : horizon_mu(r, bottom_radius);
   // Each part's nodes are placed by mu = horizon +/- span u^2 with Gauss-Legendre in u, so they
@@ -65,6 +69,7 @@ void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_
   // orders of scattering from p95 4.6 % to 3.8 %, max 8.1 % to 6.5 %, at no cost; twice the
   // directions without it gave the same.
   auto add_part = [&](double lo, double hi, bool hits, double horizon) {
+    const GaussLegendre& rule = hits ? ground_rule : sky_rule;
     const double span = hi - lo, sign = horizon == lo ? 1.0 : -1.0;
     for (size_t i = 0; i < rule.nodes.size(); ++i) {
       const double u = 0.5 * (1.0 + rule.nodes[i]);
@@ -187,6 +192,49 @@ class RayleighMoments {
  private:
   std::array<Rgb, 7> light_;      // 1 (for the constant term), xx, yy, zz, xy, xz, yz
   std::array<double, 7> weight_{};
+};
+
+// The view's Mie phase function against the light arriving on the rings of the density's
+// directions, by azimuthal Fourier series. On a ring (zenith cosine mu_k) the light is known at
+// N uniform azimuths and even in azimuth (one sun in the x-z plane): its interpolant is
+// L(phi) = sum_m a_m cos(m phi), m < N / 2. Against it the phase function integrates exactly,
+//   integral of P(omega . v) L(phi) dphi = sum_m a_m C_m(mu_k, mu_v) cos(m phi_v),
+//   C_m = integral over [0, 2 pi) of P(mu_k mu_v + sin_k sin_v cos delta) cos(m delta) d delta,
+// where the sum over the N directions saw the Mie peak (mars's dust: some 10 degrees wide, less
+// than the azimuths' 15 degrees at the horizon) only where it fell on one. C_m depends on the
+// radius (the rings' and the views' mu) but not on the sun: taken once per radius of the table.
+class MieAzimuthKernel {
+ public:
+  MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu, const std::vector<double>& view_mu,
+                   int azimuths)
+      : rings_(int(ring_mu.size())), harmonics_(azimuths / 2), c_(size_t(view_mu.size()) * rings_ * harmonics_) {
+    // Trapezoids over the period (spectrally accurate for a smooth periodic integrand: 0.7 degree
+    // steps against a peak some 10 degrees wide); delta in (0, pi), doubled by symmetry.
+    constexpr int kSamples = 256;
+    std::vector<double> cos_table(size_t(kSamples) * harmonics_), cos_delta(kSamples);
+    for (int j = 0; j < kSamples; ++j) {
+      cos_delta[j] = std::cos((j + 0.5) * kPi / kSamples);
+      for (int m = 0; m < harmonics_; ++m) cos_table[size_t(j) * harmonics_ + m] = std::cos(m * (j + 0.5) * kPi / kSamples);
+    }
+    for (size_t v = 0; v < view_mu.size(); ++v) {
+      const double sin_v = safe_sqrt(1.0 - view_mu[v] * view_mu[v]);
+      for (int k = 0; k < rings_; ++k) {
+        const double a = ring_mu[k] * view_mu[v], b = safe_sqrt(1.0 - ring_mu[k] * ring_mu[k]) * sin_v;
+        double* c = &c_[(v * rings_ + k) * harmonics_];
+        for (int j = 0; j < kSamples; ++j) {
+          const double ph = component_phase(mie, clamp_cosine(a + b * cos_delta[j]));
+          for (int m = 0; m < harmonics_; ++m) c[m] += ph * cos_table[size_t(j) * harmonics_ + m];
+        }
+        for (int m = 0; m < harmonics_; ++m) c[m] *= 2.0 * kPi / kSamples;
+      }
+    }
+  }
+  int harmonics() const { return harmonics_; }
+  const double* at(int view, int ring) const { return &c_[(size_t(view) * rings_ + ring) * harmonics_]; }
+
+ private:
+  int rings_, harmonics_;
+  std::vector<double> c_;
 };
 
 }  // namespace
@@ -691,6 +739,32 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     previous.lookup(r, mu, mu_s, nu, hits, q);
     return previous.quantities().size() > 1 ? q[0] + q[1] * mie_mie_kernel(*p.mie, nu) : q[0];
   };
+  // The density's directions at each radius of the table, and the Mie phase function between
+  // their rings and the table's views there (the same for every order).
+  // 12 zenith nodes above the horizon, 8 below, 24 azimuths. The Mie forward peak of the light
+  // arriving at a point (mars's dust: g = 0.85, some 10 degrees wide) against the view's phase
+  // function needs the azimuths: with 16, the orders 2..3 of a horizontal view at mars's ground
+  // towards the sun came out 3.6 % low (7.5 % with the sun set 6 degrees), with 24 2.0 % (3.1 %).
+  // The sky's 12: from a point in the planet's shadow, the light of order 1 arrives in a ring
+  // about a degree thick just above the horizon towards the sun; with 8, mars's worst view (12.8
+  // km, 7 degrees down towards a sun set 6 degrees) was 8 % too bright in blue, with 12 under 3 %.
+  auto density_directions = [&](double r, std::vector<Direction>& dirs) {
+    sphere_directions(r, R_g, kDensityZenithSky, kDensityAzimuths, false, false, dirs, kDensityZenithGround);
+  };
+  std::vector<std::optional<MieAzimuthKernel>> mie_kernels(sizes.r);
+  if (p.mie)
+    parallel_for(sizes.r, options, "orders of scattering: phase kernels", [&](int r_i) {
+      const double r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+      std::vector<Direction> dirs;
+      density_directions(r, dirs);
+      std::vector<double> ring_mu, view_mu;
+      for (size_t k = 0; k < dirs.size(); k += kDensityAzimuths) ring_mu.push_back(dirs[k].mu);
+      for (int mu_i = 0; mu_i < sizes.mu; ++mu_i) {
+        bool hits;
+        view_mu.push_back(scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits));
+      }
+      mie_kernels[r_i].emplace(*p.mie, ring_mu, view_mu, kDensityAzimuths);
+    });
   std::vector<float> sum_mie;  // order 2's Mie-by-Mie light without its kernel (split_mie)
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
   std::vector<float> psi_last(psi.size(), 0.0f);  // the last order's part of psi
@@ -744,12 +818,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const double mu_s = table_mu_s(domain, sizes, mu_s_i);
       const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
       std::vector<Direction> dirs;
-      // 8 + 8 zenith nodes, 24 azimuths. The Mie forward peak of the light arriving at a point
-      // (mars's dust: g = 0.85, some 10 degrees wide) against the view's phase function needs
-      // the azimuths: with 16, the orders 2..3 of a horizontal view at mars's ground towards
-      // the sun came out 3.6 % low (7.5 % with the sun set 6 degrees), with 24 2.0 % (3.1 %);
-      // 48 gave the same. More zenith nodes (12) bought nothing.
-      sphere_directions(r, R_g, 8, kDensityAzimuths, false, false, dirs);
+      density_directions(r, dirs);
       // incoming[k]: the light from direction k whose angular structure the directions resolve;
       // peaked[k]: order 2's Mie single scattering without its phase function (split_mie).
       // Order 3 likewise: order 2's Mie-by-Mie light, sharp about the sun by K_mm(nu), kept apart
@@ -787,6 +856,24 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         sun_w[k] = dirs[k].weight * sun_phase[k];
         peaked_w[k] = peaked[k] * sun_w[k];
       }
+      // The incoming light's azimuthal cosine series on each ring, times the ring's zenith weight
+      // (a direction's weight is that times 2 pi / N).
+      const int azimuths = kDensityAzimuths, rings = int(dirs.size()) / azimuths;
+      const int harmonics = p.mie ? mie_kernels[r_i]->harmonics() : 0;
+      std::vector<Rgb> ring_series(size_t(rings) * harmonics, Rgb(0.0));
+      std::vector<double> ring_weight(rings), cos_mk(size_t(harmonics) * azimuths);
+      for (int m = 0; m < harmonics; ++m)
+        for (int k = 0; k < azimuths; ++k)
+          cos_mk[size_t(m) * azimuths + k] = std::cos(m * std::atan2(dirs[k].sin_phi, dirs[k].cos_phi));
+      for (int ring = 0; ring < rings; ++ring) {
+        ring_weight[ring] = dirs[size_t(ring) * azimuths].weight * azimuths / (2.0 * kPi);
+        for (int m = 0; m < harmonics; ++m) {
+          Rgb a(0.0);
+          for (int k = 0; k < azimuths; ++k) a += incoming[size_t(ring) * azimuths + k] * cos_mk[size_t(m) * azimuths + k];
+          ring_series[size_t(ring) * harmonics + m] = a * ((m == 0 ? 1.0 : 2.0) / azimuths) * ring_weight[ring];
+        }
+      }
+      std::vector<double> cos_m(harmonics);
       for (int mu_i = 0; mu_i < sizes.mu; ++mu_i) {
         bool hits;
         const double mu_v = scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits);
@@ -809,18 +896,26 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
             if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * view_rayleigh(nu_v);
           }
           if (p.mie) {
+            // The incoming light, by the rings' series (MieAzimuthKernel).
+            if (harmonics > 0) cos_m[0] = 1.0;
+            if (harmonics > 1) cos_m[1] = cos_phi_v;
+            for (int m = 2; m < harmonics; ++m) cos_m[m] = 2.0 * cos_phi_v * cos_m[m - 1] - cos_m[m - 2];
             Rgb sum_m(0.0), sum_p(0.0);
             double norm_m = 0.0, norm_p = 0.0;
-            for (size_t k = 0; k < dirs.size(); ++k) {
-              const double ph = component_phase(*p.mie, clamp_cosine(ox[k] * vx + oy[k] * vy + oz[k] * vz));
-              const double w = dirs[k].weight * ph;
-              sum_m += incoming[k] * w;
-              norm_m += w;
-              if (split) {
+            for (int ring = 0; ring < rings; ++ring) {
+              const double* c = mie_kernels[r_i]->at(mu_i, ring);
+              const Rgb* a = &ring_series[size_t(ring) * harmonics];
+              norm_m += ring_weight[ring] * c[0];
+              for (int m = 0; m < harmonics; ++m) sum_m += a[m] * (c[m] * cos_m[m]);
+            }
+            // Order 2's (and 3's) peaked light, by the directions themselves: its weight, the sun's
+            // phase function, is as sharp in azimuth as the view's.
+            if (split)
+              for (size_t k = 0; k < dirs.size(); ++k) {
+                const double ph = component_phase(*p.mie, clamp_cosine(ox[k] * vx + oy[k] * vy + oz[k] * vz));
                 sum_p += peaked_w[k] * ph;
                 norm_p += sun_w[k] * ph;
               }
-            }
             if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
             if (norm_p > 0.0) {
               // Order 3's three-fold kernel is broad enough for the tables: folded in.
