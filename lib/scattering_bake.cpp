@@ -28,6 +28,8 @@ constexpr int kRayNodes = 8;
 // The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
 // and zenith nodes above and below the horizon.
 constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 8;
+// Azimuths on which order 2's and 3's peaked light is taken (see the density).
+constexpr int kPeakedAzimuths = 4 * kDensityAzimuths;
 
 const GaussLegendre& ray_rule() {
   static const GaussLegendre rule(kRayNodes);
@@ -162,7 +164,7 @@ Rgb hemisphere_irradiance(double mu_s, const std::vector<Direction>& dirs, Radia
 // extra (if given) multiplies every weight.
 class RayleighMoments {
  public:
-  RayleighMoments() = default;
+  RayleighMoments() { light_.fill(Rgb(0.0)); }
   template <class Directions>
   RayleighMoments(const std::vector<double>& ox, const std::vector<double>& oy, const std::vector<double>& oz,
                   const Directions& dirs, const std::vector<Rgb>& light, const std::vector<double>* extra) {
@@ -202,7 +204,9 @@ class RayleighMoments {
 //   C_m = integral over [0, 2 pi) of P(mu_k mu_v + sin_k sin_v cos delta) cos(m delta) d delta,
 // where the sum over the N directions saw the Mie peak (mars's dust: some 10 degrees wide, less
 // than the azimuths' 15 degrees at the horizon) only where it fell on one. C_m depends on the
-// radius (the rings' and the views' mu) but not on the sun: taken once per radius of the table.
+// radius (the rings' and the views' mu) but not on the sun: taken once per radius of the table,
+// to m < azimuths / 2 (the smooth light uses the first N / 2 of them, order 2's and 3's peaked
+// light all of kPeakedAzimuths / 2).
 class MieAzimuthKernel {
  public:
   MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu, const std::vector<double>& view_mu,
@@ -763,7 +767,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         bool hits;
         view_mu.push_back(scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits));
       }
-      mie_kernels[r_i].emplace(*p.mie, ring_mu, view_mu, kDensityAzimuths);
+      mie_kernels[r_i].emplace(*p.mie, ring_mu, view_mu, split_mie ? kPeakedAzimuths : kDensityAzimuths);
     });
   std::vector<float> sum_mie;  // order 2's Mie-by-Mie light without its kernel (split_mie)
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
@@ -827,53 +831,92 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const PhaseProductKernel& view_mie = n == 2 ? mie_mie : mie_mie_mie;
       const PhaseProductKernel& view_rayleigh = n == 2 ? rayleigh_mie : rayleigh_mie_mie;
       std::vector<Rgb> incoming(dirs.size()), peaked(split ? dirs.size() : 0);
-      std::vector<double> sun_phase(split ? dirs.size() : 0);
-      for (size_t k = 0; k < dirs.size(); ++k) {
-        incoming[k] = incoming_light(r, mu_s, dirs[k], split ? &peaked[k] : nullptr);
-        if (!split) continue;
-        const double nu_k = sun_nu(dirs[k].mu, dirs[k].sin_theta, dirs[k].cos_phi, mu_s);
-        sun_phase[k] = n == 2 ? component_phase(*p.mie, nu_k) : mie_mie_kernel(*p.mie, nu_k);
-      }
+      for (size_t k = 0; k < dirs.size(); ++k) incoming[k] = incoming_light(r, mu_s, dirs[k], split ? &peaked[k] : nullptr);
       const Columns dens = densities_at_altitude(p, r - R_g);
       const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
       const Rgb sigma_m = p.mie ? p.mie->scattering * dens[ComponentId::mie] : Rgb(0.0);
-      std::vector<double> ox(dirs.size()), oy(dirs.size()), oz(dirs.size());
-      for (size_t k = 0; k < dirs.size(); ++k) {
-        ox[k] = dirs[k].sin_theta * dirs[k].cos_phi;
-        oy[k] = dirs[k].sin_theta * dirs[k].sin_phi;
-        oz[k] = dirs[k].mu;
-      }
+      auto unit_vectors = [](const std::vector<Direction>& d, std::vector<double>& x, std::vector<double>& y,
+                             std::vector<double>& z) {
+        x.resize(d.size());
+        y.resize(d.size());
+        z.resize(d.size());
+        for (size_t k = 0; k < d.size(); ++k) {
+          x[k] = d[k].sin_theta * d[k].cos_phi;
+          y[k] = d[k].sin_theta * d[k].sin_phi;
+          z[k] = d[k].mu;
+        }
+      };
+      std::vector<double> ox, oy, oz;
+      unit_vectors(dirs, ox, oy, oz);
       // Rayleigh's phase is 1 + c^2 up to a constant, quadratic in the view direction v: its
       // weighted sums over the directions are moments taken once per (r, mu_s),
       //   sum_k w_k L_k (1 + (omega_k . v)^2) = S + v^T M v,
       // exactly the direct sum at a fraction of its cost. Directions omega = (sin cos phi,
       // sin sin phi, mu) in the frame with the sun in the x-z plane.
       const RayleighMoments smooth_r(ox, oy, oz, dirs, incoming, nullptr);
-      const RayleighMoments peaked_r = split ? RayleighMoments(ox, oy, oz, dirs, peaked, &sun_phase) : RayleighMoments();
-      std::vector<Rgb> peaked_w(split ? dirs.size() : 0);
-      std::vector<double> sun_w(split ? dirs.size() : 0);
-      for (size_t k = 0; k < peaked_w.size(); ++k) {
-        sun_w[k] = dirs[k].weight * sun_phase[k];
-        peaked_w[k] = peaked[k] * sun_w[k];
-      }
-      // The incoming light's azimuthal cosine series on each ring, times the ring's zenith weight
-      // (a direction's weight is that times 2 pi / N).
+      // The lights' azimuthal cosine series on each ring (MieAzimuthKernel), times the ring's
+      // zenith weight (a direction's weight is that times 2 pi / N).
       const int azimuths = kDensityAzimuths, rings = int(dirs.size()) / azimuths;
-      const int harmonics = p.mie ? mie_kernels[r_i]->harmonics() : 0;
-      std::vector<Rgb> ring_series(size_t(rings) * harmonics, Rgb(0.0));
-      std::vector<double> ring_weight(rings), cos_mk(size_t(harmonics) * azimuths);
-      for (int m = 0; m < harmonics; ++m)
+      const int smooth_harmonics = azimuths / 2, peaked_harmonics = split ? kPeakedAzimuths / 2 : 0;
+      std::vector<double> ring_weight(rings), cos_mk(size_t(smooth_harmonics) * azimuths);
+      for (int m = 0; m < smooth_harmonics; ++m)
         for (int k = 0; k < azimuths; ++k)
-          cos_mk[size_t(m) * azimuths + k] = std::cos(m * std::atan2(dirs[k].sin_phi, dirs[k].cos_phi));
-      for (int ring = 0; ring < rings; ++ring) {
+          cos_mk[size_t(m) * azimuths + k] = std::cos(m * (k + 0.5) * 2.0 * kPi / azimuths);
+      for (int ring = 0; ring < rings; ++ring)
         ring_weight[ring] = dirs[size_t(ring) * azimuths].weight * azimuths / (2.0 * kPi);
-        for (int m = 0; m < harmonics; ++m) {
+      auto cosine_series = [&](const Rgb* light, Rgb* out) {
+        for (int m = 0; m < smooth_harmonics; ++m) {
           Rgb a(0.0);
-          for (int k = 0; k < azimuths; ++k) a += incoming[size_t(ring) * azimuths + k] * cos_mk[size_t(m) * azimuths + k];
-          ring_series[size_t(ring) * harmonics + m] = a * ((m == 0 ? 1.0 : 2.0) / azimuths) * ring_weight[ring];
+          for (int k = 0; k < azimuths; ++k) a += light[k] * cos_mk[size_t(m) * azimuths + k];
+          out[m] = a * ((m == 0 ? 1.0 : 2.0) / azimuths);
         }
+      };
+      std::vector<Rgb> ring_series(p.mie ? size_t(rings) * smooth_harmonics : 0);
+      for (size_t ring = 0; ring < ring_series.size() / std::max(smooth_harmonics, 1); ++ring) {
+        cosine_series(&incoming[ring * azimuths], &ring_series[ring * smooth_harmonics]);
+        for (int m = 0; m < smooth_harmonics; ++m) ring_series[ring * smooth_harmonics + m] *= ring_weight[ring];
       }
-      std::vector<double> cos_m(harmonics);
+      // Order 2's (3's) peaked light is the phase-free light times the sun's phase function
+      // (kernel), which is as sharp in azimuth as the view's: on kPeakedAzimuths azimuths, the
+      // phase-free light from its series and the sun's phase function itself; from those, the
+      // Rayleigh moments and the Mie series (to kPeakedAzimuths / 2) of the product and of the
+      // sun's phase function alone (the normalisation).
+      std::vector<Rgb> peaked_series(size_t(rings) * peaked_harmonics, Rgb(0.0));
+      std::vector<double> sun_series(size_t(rings) * peaked_harmonics, 0.0);
+      RayleighMoments peaked_r;
+      if (split) {
+        const int fine = kPeakedAzimuths;
+        std::vector<double> cos_fine(size_t(peaked_harmonics) * fine), fine_phase;
+        for (int m = 0; m < peaked_harmonics; ++m)
+          for (int j = 0; j < fine; ++j) cos_fine[size_t(m) * fine + j] = std::cos(m * (j + 0.5) * 2.0 * kPi / fine);
+        std::vector<Direction> fine_dirs;
+        std::vector<Rgb> fine_light, b(smooth_harmonics);
+        for (int ring = 0; ring < rings; ++ring) {
+          const Direction& d0 = dirs[size_t(ring) * azimuths];
+          cosine_series(&peaked[size_t(ring) * azimuths], b.data());
+          Rgb* f = &peaked_series[size_t(ring) * peaked_harmonics];
+          double* g = &sun_series[size_t(ring) * peaked_harmonics];
+          for (int j = 0; j < fine; ++j) {
+            const double phi = (j + 0.5) * 2.0 * kPi / fine;
+            Rgb light(0.0);
+            for (int m = 0; m < smooth_harmonics; ++m) light += b[m] * cos_fine[size_t(m) * fine + j];
+            const double nu_k = sun_nu(d0.mu, d0.sin_theta, std::cos(phi), mu_s);
+            const double phase = n == 2 ? component_phase(*p.mie, nu_k) : mie_mie_kernel(*p.mie, nu_k);
+            for (int m = 0; m < peaked_harmonics; ++m) {
+              const double c = cos_fine[size_t(m) * fine + j] * (m == 0 ? 1.0 : 2.0) / fine * ring_weight[ring];
+              f[m] += light * (phase * c);
+              g[m] += phase * c;
+            }
+            fine_dirs.push_back({d0.mu, d0.sin_theta, std::cos(phi), std::sin(phi), ring_weight[ring] * 2.0 * kPi / fine, d0.hits_ground});
+            fine_light.push_back(light);
+            fine_phase.push_back(phase);
+          }
+        }
+        std::vector<double> fx, fy, fz;
+        unit_vectors(fine_dirs, fx, fy, fz);
+        peaked_r = RayleighMoments(fx, fy, fz, fine_dirs, fine_light, &fine_phase);
+      }
+      std::vector<double> cos_m(std::max(smooth_harmonics, peaked_harmonics));
       for (int mu_i = 0; mu_i < sizes.mu; ++mu_i) {
         bool hits;
         const double mu_v = scattering_mu_from_index(R_g, R_t, r, mu_i, sizes.mu, hits);
@@ -896,7 +939,8 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
             if (split) j += sigma_r * peaked_r.mean(vx, vy, vz) * view_rayleigh(nu_v);
           }
           if (p.mie) {
-            // The incoming light, by the rings' series (MieAzimuthKernel).
+            // The lights by the rings' series (MieAzimuthKernel).
+            const int harmonics = int(cos_m.size());
             if (harmonics > 0) cos_m[0] = 1.0;
             if (harmonics > 1) cos_m[1] = cos_phi_v;
             for (int m = 2; m < harmonics; ++m) cos_m[m] = 2.0 * cos_phi_v * cos_m[m - 1] - cos_m[m - 2];
@@ -904,18 +948,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
             double norm_m = 0.0, norm_p = 0.0;
             for (int ring = 0; ring < rings; ++ring) {
               const double* c = mie_kernels[r_i]->at(mu_i, ring);
-              const Rgb* a = &ring_series[size_t(ring) * harmonics];
+              const Rgb* a = &ring_series[size_t(ring) * smooth_harmonics];
               norm_m += ring_weight[ring] * c[0];
-              for (int m = 0; m < harmonics; ++m) sum_m += a[m] * (c[m] * cos_m[m]);
-            }
-            // Order 2's (and 3's) peaked light, by the directions themselves: its weight, the sun's
-            // phase function, is as sharp in azimuth as the view's.
-            if (split)
-              for (size_t k = 0; k < dirs.size(); ++k) {
-                const double ph = component_phase(*p.mie, clamp_cosine(ox[k] * vx + oy[k] * vy + oz[k] * vz));
-                sum_p += peaked_w[k] * ph;
-                norm_p += sun_w[k] * ph;
+              for (int m = 0; m < smooth_harmonics; ++m) sum_m += a[m] * (c[m] * cos_m[m]);
+              if (!split) continue;
+              const Rgb* f = &peaked_series[size_t(ring) * peaked_harmonics];
+              const double* g = &sun_series[size_t(ring) * peaked_harmonics];
+              for (int m = 0; m < peaked_harmonics; ++m) {
+                const double cm = c[m] * cos_m[m];
+                sum_p += f[m] * cm;
+                norm_p += g[m] * cm;
               }
+            }
             if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
             if (norm_p > 0.0) {
               // Order 3's three-fold kernel is broad enough for the tables: folded in.
