@@ -196,52 +196,32 @@ class RayleighMoments {
   std::array<double, 7> weight_{};
 };
 
-// The view's Mie phase function against the light arriving on the rings of the density's
-// directions, by azimuthal Fourier series. On a ring (zenith cosine mu_k) the light is known at
-// N uniform azimuths and even in azimuth (one sun in the x-z plane): its interpolant is
-// L(phi) = sum_m a_m cos(m phi), m < N / 2. Against it the phase function integrates exactly,
-//   integral of P(omega . v) L(phi) dphi = sum_m a_m C_m(mu_k, mu_v) cos(m phi_v),
-//   C_m = integral over [0, 2 pi) of P(mu_k mu_v + sin_k sin_v cos delta) cos(m delta) d delta,
-// where the sum over the N directions saw the Mie peak (mars's dust: some 10 degrees wide, less
-// than the azimuths' 15 degrees at the horizon) only where it fell on one. C_m depends on the
-// radius (the rings' and the views' mu) but not on the sun: taken once per radius of the table,
-// to m < azimuths / 2 (the smooth light uses the first N / 2 of them, order 2's and 3's peaked
-// light all of kPeakedAzimuths / 2).
-class MieAzimuthKernel {
- public:
-  MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu, const std::vector<double>& view_mu,
-                   int azimuths)
-      : rings_(int(ring_mu.size())), harmonics_(azimuths / 2), c_(size_t(view_mu.size()) * rings_ * harmonics_) {
-    // Trapezoids over the period (spectrally accurate for a smooth periodic integrand: 0.7 degree
-    // steps against a peak some 10 degrees wide); delta in (0, pi), doubled by symmetry.
-    constexpr int kSamples = 256;
-    std::vector<double> cos_table(size_t(kSamples) * harmonics_), cos_delta(kSamples);
-    for (int j = 0; j < kSamples; ++j) {
-      cos_delta[j] = std::cos((j + 0.5) * kPi / kSamples);
-      for (int m = 0; m < harmonics_; ++m) cos_table[size_t(j) * harmonics_ + m] = std::cos(m * (j + 0.5) * kPi / kSamples);
-    }
-    for (size_t v = 0; v < view_mu.size(); ++v) {
-      const double sin_v = safe_sqrt(1.0 - view_mu[v] * view_mu[v]);
-      for (int k = 0; k < rings_; ++k) {
-        const double a = ring_mu[k] * view_mu[v], b = safe_sqrt(1.0 - ring_mu[k] * ring_mu[k]) * sin_v;
-        double* c = &c_[(v * rings_ + k) * harmonics_];
-        for (int j = 0; j < kSamples; ++j) {
-          const double ph = component_phase(mie, clamp_cosine(a + b * cos_delta[j]));
-          for (int m = 0; m < harmonics_; ++m) c[m] += ph * cos_table[size_t(j) * harmonics_ + m];
-        }
-        for (int m = 0; m < harmonics_; ++m) c[m] *= 2.0 * kPi / kSamples;
+}  // namespace
+
+MieAzimuthKernel::MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu,
+                                   const std::vector<double>& view_mu, int azimuths)
+    : rings_(int(ring_mu.size())), harmonics_(azimuths / 2), c_(size_t(view_mu.size()) * rings_ * harmonics_, 0.0) {
+  // Trapezoids over the period (spectrally accurate for a smooth periodic integrand: 0.7 degree
+  // steps against a peak some 10 degrees wide); delta in (0, pi), doubled by symmetry.
+  constexpr int kSamples = 256;
+  std::vector<double> cos_table(size_t(kSamples) * harmonics_), cos_delta(kSamples);
+  for (int j = 0; j < kSamples; ++j) {
+    cos_delta[j] = std::cos((j + 0.5) * kPi / kSamples);
+    for (int m = 0; m < harmonics_; ++m) cos_table[size_t(j) * harmonics_ + m] = std::cos(m * (j + 0.5) * kPi / kSamples);
+  }
+  for (size_t v = 0; v < view_mu.size(); ++v) {
+    const double sin_v = safe_sqrt(1.0 - view_mu[v] * view_mu[v]);
+    for (int k = 0; k < rings_; ++k) {
+      const double a = ring_mu[k] * view_mu[v], b = safe_sqrt(1.0 - ring_mu[k] * ring_mu[k]) * sin_v;
+      double* c = &c_[(v * rings_ + k) * harmonics_];
+      for (int j = 0; j < kSamples; ++j) {
+        const double ph = component_phase(mie, clamp_cosine(a + b * cos_delta[j]));
+        for (int m = 0; m < harmonics_; ++m) c[m] += ph * cos_table[size_t(j) * harmonics_ + m];
       }
+      for (int m = 0; m < harmonics_; ++m) c[m] *= 2.0 * kPi / kSamples;
     }
   }
-  int harmonics() const { return harmonics_; }
-  const double* at(int view, int ring) const { return &c_[(size_t(view) * rings_ + ring) * harmonics_]; }
-
- private:
-  int rings_, harmonics_;
-  std::vector<double> c_;
-};
-
-}  // namespace
+}
 
 PhaseProductKernel::PhaseProductKernel(const std::vector<const Component*>& factors) {
   constexpr int kMaxOrder = 2000;

@@ -86,6 +86,29 @@ class PhaseProductKernel {
   bool converged_ = false;
 };
 
+// The Mie phase function between rings of directions and views, as azimuthal Fourier
+// coefficients, for the orders of scattering's density. On a ring (zenith cosine mu_k) a light
+// known at N uniform azimuths (phi = (k + 1/2) 2 pi / N) and even in azimuth (one sun in the
+// x-z plane) is interpolated by L(phi) = sum_m a_m cos(m phi), m < N / 2. Against it the phase
+// function integrates exactly:
+//   integral over phi of P(omega . v) L(phi) = sum_m a_m C_m(mu_k, mu_v) cos(m phi_v),
+//   C_m = integral over [0, 2 pi) of P(mu_k mu_v + sin_k sin_v cos delta) cos(m delta) d delta,
+// where a sum over the N directions sees the Mie peak (mars's dust: some 10 degrees wide, less
+// than 24 azimuths' 15 degrees at the horizon) only where it falls on one. C_m depends on the
+// rings' and the views' mu, not on the sun: the bake takes it once per radius of its table, to
+// m < azimuths / 2.
+class MieAzimuthKernel {
+ public:
+  MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu, const std::vector<double>& view_mu,
+                   int azimuths);
+  int harmonics() const { return harmonics_; }
+  // C_0 .. C_{harmonics - 1} for view `view` (index into view_mu) and ring `ring`.
+  const double* at(int view, int ring) const { return &c_[(size_t(view) * rings_ + ring) * harmonics_]; }
+
+ private:
+  int rings_, harmonics_;
+  std::vector<double> c_;
+};
 // K(nu) of PhaseProductKernel(mie, mie), from a table of 1025 samples in sin(theta / 2) built
 // once per phase function (the evaluation multiplies the multiple_mie quantity by it).
 double mie_mie_kernel(const Component& mie, double nu);
