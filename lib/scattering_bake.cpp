@@ -8,6 +8,8 @@
 #include <numbers>
 #include <optional>
 
+#include <glm/common.hpp>
+
 #include "atmolut/geometry.h"
 #include "atmolut/parametrization.h"
 #include "parallel.h"
@@ -201,9 +203,11 @@ class RayleighMoments {
 MieAzimuthKernel::MieAzimuthKernel(const Component& mie, const std::vector<double>& ring_mu,
                                    const std::vector<double>& view_mu, int azimuths)
     : rings_(int(ring_mu.size())), harmonics_(azimuths / 2), c_(size_t(view_mu.size()) * rings_ * harmonics_, 0.0) {
-  // Trapezoids over the period (spectrally accurate for a smooth periodic integrand: 0.7 degree
-  // steps against a peak some 10 degrees wide); delta in (0, pi), doubled by symmetry.
-  constexpr int kSamples = 256;
+  // Midpoints over the period, spectrally accurate for a smooth periodic integrand: the error
+  // goes as exp(-2 n (1 - g)), so n = 7 / (1 - g) steps in (0, pi) (doubled by symmetry), at
+  // least 256 (0.7 degrees against mars's peak some 10 degrees wide), at most 2048.
+  const double width = 1.0 - std::min(std::abs(mie.g), 0.999);
+  const int kSamples = std::clamp(int(std::ceil(7.0 / width)), 256, 2048);
   std::vector<double> cos_table(size_t(kSamples) * harmonics_), cos_delta(kSamples);
   for (int j = 0; j < kSamples; ++j) {
     cos_delta[j] = std::cos((j + 0.5) * kPi / kSamples);
@@ -880,6 +884,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
             const double phi = (j + 0.5) * 2.0 * kPi / fine;
             Rgb light(0.0);
             for (int m = 0; m < smooth_harmonics; ++m) light += b[m] * cos_fine[size_t(m) * fine + j];
+            light = glm::max(light, Rgb(0.0));  // the interpolant can ring below 0 next to sharp light
             const double nu_k = sun_nu(d0.mu, d0.sin_theta, std::cos(phi), mu_s);
             const double phase = n == 2 ? component_phase(*p.mie, nu_k) : mie_mie_kernel(*p.mie, nu_k);
             for (int m = 0; m < peaked_harmonics; ++m) {
@@ -940,11 +945,13 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
                 norm_p += g[m] * cm;
               }
             }
-            if (norm_m > 0.0) j += sigma_m * sum_m / norm_m;
+            // Each term clamped at 0 by itself: a series' ringing must not eat the Rayleigh part.
+            if (norm_m > 0.0) j += sigma_m * glm::max(sum_m / norm_m, Rgb(0.0));
             if (norm_p > 0.0) {
+              const Rgb peaked_mean = glm::max(sum_p / norm_p, Rgb(0.0));
               // Order 3's three-fold kernel is broad enough for the tables: folded in.
-              if (keep_kernel_free) j_free = sigma_m * sum_p / norm_p;
-              else j += sigma_m * sum_p / norm_p * view_mie(nu_v);
+              if (keep_kernel_free) j_free = sigma_m * peaked_mean;
+              else j += sigma_m * peaked_mean * view_mie(nu_v);
             }
           }
           float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];

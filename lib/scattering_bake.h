@@ -90,7 +90,7 @@ class PhaseProductKernel {
 // coefficients, for the orders of scattering's density. On a ring (zenith cosine mu_k) a light
 // known at N uniform azimuths (phi = (k + 1/2) 2 pi / N) and even in azimuth (one sun in the
 // x-z plane) is interpolated by L(phi) = sum_m a_m cos(m phi), m < N / 2. Against it the phase
-// function integrates exactly:
+// function integrates exactly (to the quadrature of C_m, converged for g up to 0.99):
 //   integral over phi of P(omega . v) L(phi) = sum_m a_m C_m(mu_k, mu_v) cos(m phi_v),
 //   C_m = integral over [0, 2 pi) of P(mu_k mu_v + sin_k sin_v cos delta) cos(m delta) d delta,
 // where a sum over the N directions sees the Mie peak (mars's dust: some 10 degrees wide, less

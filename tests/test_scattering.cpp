@@ -490,7 +490,7 @@ TEST(MieAzimuthKernel, RingIntegralAgainstDirectQuadrature) {
       }
   std::printf("ring integral by series against direct: worst %.3e (relative to C_0)\n", worst);
   EXPECT_LE(worst, 1e-13);  // measured 1.5e-14
-  // Sum of C_0 over a fine zenith rule (graded to the view's zenith, where the kernel peaks): 1.
+  // Sum of C_0 over a fine zenith rule (400 uniform panels of 16 Gauss-Legendre nodes): 1.
   for (double mu_v : {0.08, -0.2, 0.999}) {
     std::vector<double> mus, weights;
     const detail::GaussLegendre rule(16);
