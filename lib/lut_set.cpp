@@ -180,8 +180,9 @@ namespace {
 // sun axis has 64 texels: each order's ray integral reads the last one's density along the ray,
 // where in twilight the sun's cosine sweeps across texels over which the light falls by
 // decades; with 32, earth's 72 Monte Carlo views measured p95 1.3 %, max 2.8 %, with 64 0.85 %
-// and 1.7 % (mars 4.1 and 4.8 %, 2.1 and 7.0 %: one view, order 2 in blue facing a set sun, went
-// from 9 % to 12 % too bright). Storing the result at 32 loses nothing more (kMultipleTableGrid).
+// and 1.7 % (mars 4.1 and 4.8 %, 2.1 and 7.0 %), measured before the density's azimuthal
+// series. Storing the result at 32 loses nothing more (kMultipleTableGrid; with the series, 64
+// stored texels measured mars p95 1.78 % against 1.73 %).
 constexpr ScatteringSizes kOrdersGrid{8, 64, 128, 32};
 constexpr ScatteringSizes kMultipleTableGrid{8, 32, 128, 32};
 constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};

@@ -93,6 +93,11 @@ double sun_nu(double mu, double sin_theta, double cos_phi, double mu_s) {
   return clamp_cosine(mu * mu_s + sin_theta * std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s)) * cos_phi);
 }
 
+// The radius of radius index r_i of a 4D table.
+double table_r(const ScatteringDomain& domain, const ScatteringSizes& sizes, int r_i) {
+  return sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+}
+
 // The (r, mu, hits_ground) of row y of a 4D table, and its radius.
 struct TableRow {
   double r, mu, d;
@@ -102,7 +107,7 @@ struct TableRow {
 TableRow table_row(const ScatteringDomain& domain, const ScatteringSizes& sizes, int y) {
   const int r_i = y / sizes.mu, mu_i = y % sizes.mu;
   TableRow row;
-  row.r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+  row.r = table_r(domain, sizes, r_i);
   row.mu = scattering_mu_from_index(domain.bottom_radius, domain.top_radius, row.r, mu_i, sizes.mu, row.hits_ground);
   row.d = distance_to_nearest_boundary(row.r, row.mu, domain.bottom_radius, domain.top_radius, row.hits_ground);
   // Stored divided by ray_length_factor (ScatteringLut::lookup). On the ground row looking down
@@ -207,22 +212,22 @@ MieAzimuthKernel::MieAzimuthKernel(const Component& mie, const std::vector<doubl
   // goes as exp(-2 n (1 - g)), so n = 7 / (1 - g) steps in (0, pi) (doubled by symmetry), at
   // least 256 (0.7 degrees against mars's peak some 10 degrees wide), at most 2048.
   const double width = 1.0 - std::min(std::abs(mie.g), 0.999);
-  const int kSamples = std::clamp(int(std::ceil(7.0 / width)), 256, 2048);
-  std::vector<double> cos_table(size_t(kSamples) * harmonics_), cos_delta(kSamples);
-  for (int j = 0; j < kSamples; ++j) {
-    cos_delta[j] = std::cos((j + 0.5) * kPi / kSamples);
-    for (int m = 0; m < harmonics_; ++m) cos_table[size_t(j) * harmonics_ + m] = std::cos(m * (j + 0.5) * kPi / kSamples);
+  const int samples = std::clamp(int(std::ceil(7.0 / width)), 256, 2048);
+  std::vector<double> cos_table(size_t(samples) * harmonics_), cos_delta(samples);
+  for (int j = 0; j < samples; ++j) {
+    cos_delta[j] = std::cos((j + 0.5) * kPi / samples);
+    for (int m = 0; m < harmonics_; ++m) cos_table[size_t(j) * harmonics_ + m] = std::cos(m * (j + 0.5) * kPi / samples);
   }
   for (size_t v = 0; v < view_mu.size(); ++v) {
     const double sin_v = safe_sqrt(1.0 - view_mu[v] * view_mu[v]);
     for (int k = 0; k < rings_; ++k) {
       const double a = ring_mu[k] * view_mu[v], b = safe_sqrt(1.0 - ring_mu[k] * ring_mu[k]) * sin_v;
       double* c = &c_[(v * rings_ + k) * harmonics_];
-      for (int j = 0; j < kSamples; ++j) {
+      for (int j = 0; j < samples; ++j) {
         const double ph = component_phase(mie, clamp_cosine(a + b * cos_delta[j]));
         for (int m = 0; m < harmonics_; ++m) c[m] += ph * cos_table[size_t(j) * harmonics_ + m];
       }
-      for (int m = 0; m < harmonics_; ++m) c[m] *= 2.0 * kPi / kSamples;
+      for (int m = 0; m < harmonics_; ++m) c[m] *= 2.0 * kPi / samples;
     }
   }
 }
@@ -736,13 +741,24 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   // The sky's 12: from a point in the planet's shadow, the light of order 1 arrives in a ring
   // about a degree thick just above the horizon towards the sun; with 8, mars's worst view (12.8
   // km, 7 degrees down towards a sun set 6 degrees) was 8 % too bright in blue, with 12 under 3 %.
+  // cos(m phi_k) on the density's azimuths and on the peaked light's: the same for every texel.
+  auto cosine_table = [](int harmonics, int count) {
+    std::vector<double> t(size_t(harmonics) * count);
+    for (int m = 0; m < harmonics; ++m)
+      for (int k = 0; k < count; ++k) t[size_t(m) * count + k] = std::cos(m * (k + 0.5) * 2.0 * kPi / count);
+    return t;
+  };
+  const std::vector<double> cos_mk = cosine_table(kDensityAzimuths / 2, kDensityAzimuths);
+  const std::vector<double> cos_fine = cosine_table(kPeakedAzimuths / 2, kPeakedAzimuths);
+  std::vector<double> sin_fine(kPeakedAzimuths);
+  for (int j = 0; j < kPeakedAzimuths; ++j) sin_fine[j] = std::sin((j + 0.5) * 2.0 * kPi / kPeakedAzimuths);
   auto density_directions = [&](double r, std::vector<Direction>& dirs) {
     sphere_directions(r, R_g, kDensityZenithSky, kDensityAzimuths, false, false, dirs, kDensityZenithGround);
   };
   std::vector<std::optional<MieAzimuthKernel>> mie_kernels(sizes.r);
   if (p.mie)
     parallel_for(sizes.r, options, "orders of scattering: phase kernels", [&](int r_i) {
-      const double r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+      const double r = table_r(domain, sizes, r_i);
       std::vector<Direction> dirs;
       density_directions(r, dirs);
       std::vector<double> ring_mu, view_mu;
@@ -802,7 +818,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     const std::string stage_j = "orders of scattering: density of order " + std::to_string(n);
     parallel_for(sizes.r * sizes.mu_s, options, stage_j, [&](int job) {
       const int r_i = job / sizes.mu_s, mu_s_i = job % sizes.mu_s;
-      const double r = sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
+      const double r = table_r(domain, sizes, r_i);
       const double mu_s = table_mu_s(domain, sizes, mu_s_i);
       const double sin_s = std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s));
       std::vector<Direction> dirs;
@@ -842,10 +858,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       // zenith weight (a direction's weight is that times 2 pi / N).
       const int azimuths = kDensityAzimuths, rings = int(dirs.size()) / azimuths;
       const int smooth_harmonics = azimuths / 2, peaked_harmonics = split ? kPeakedAzimuths / 2 : 0;
-      std::vector<double> ring_weight(rings), cos_mk(size_t(smooth_harmonics) * azimuths);
-      for (int m = 0; m < smooth_harmonics; ++m)
-        for (int k = 0; k < azimuths; ++k)
-          cos_mk[size_t(m) * azimuths + k] = std::cos(m * (k + 0.5) * 2.0 * kPi / azimuths);
+      std::vector<double> ring_weight(rings);
       for (int ring = 0; ring < rings; ++ring)
         ring_weight[ring] = dirs[size_t(ring) * azimuths].weight * azimuths / (2.0 * kPi);
       auto cosine_series = [&](const Rgb* light, Rgb* out) {
@@ -870,9 +883,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       RayleighMoments peaked_r;
       if (split) {
         const int fine = kPeakedAzimuths;
-        std::vector<double> cos_fine(size_t(peaked_harmonics) * fine), fine_phase;
-        for (int m = 0; m < peaked_harmonics; ++m)
-          for (int j = 0; j < fine; ++j) cos_fine[size_t(m) * fine + j] = std::cos(m * (j + 0.5) * 2.0 * kPi / fine);
+        std::vector<double> fine_phase;
         std::vector<Direction> fine_dirs;
         std::vector<Rgb> fine_light, b(smooth_harmonics);
         for (int ring = 0; ring < rings; ++ring) {
@@ -881,18 +892,18 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           Rgb* f = &peaked_series[size_t(ring) * peaked_harmonics];
           double* g = &sun_series[size_t(ring) * peaked_harmonics];
           for (int j = 0; j < fine; ++j) {
-            const double phi = (j + 0.5) * 2.0 * kPi / fine;
+            const double cos_phi = cos_fine[size_t(1) * fine + j], sin_phi = sin_fine[j];
             Rgb light(0.0);
             for (int m = 0; m < smooth_harmonics; ++m) light += b[m] * cos_fine[size_t(m) * fine + j];
             light = glm::max(light, Rgb(0.0));  // the interpolant can ring below 0 next to sharp light
-            const double nu_k = sun_nu(d0.mu, d0.sin_theta, std::cos(phi), mu_s);
+            const double nu_k = sun_nu(d0.mu, d0.sin_theta, cos_phi, mu_s);
             const double phase = n == 2 ? component_phase(*p.mie, nu_k) : mie_mie_kernel(*p.mie, nu_k);
             for (int m = 0; m < peaked_harmonics; ++m) {
               const double c = cos_fine[size_t(m) * fine + j] * (m == 0 ? 1.0 : 2.0) / fine * ring_weight[ring];
               f[m] += light * (phase * c);
               g[m] += phase * c;
             }
-            fine_dirs.push_back({d0.mu, d0.sin_theta, std::cos(phi), std::sin(phi), ring_weight[ring] * 2.0 * kPi / fine, d0.hits_ground});
+            fine_dirs.push_back({d0.mu, d0.sin_theta, cos_phi, sin_phi, ring_weight[ring] * 2.0 * kPi / fine, d0.hits_ground});
             fine_light.push_back(light);
             fine_phase.push_back(phase);
           }

@@ -1,7 +1,7 @@
 #pragma once
 // LUT parametrizations: the one written specification of how a table's texture coordinates map
-// to physical arguments. shaders/atmolut_parametrization.glsl implements the same functions with
-// the same names; tests hold the two equal.
+// to physical arguments. A shader must implement these same functions with the same names, with
+// a test holding the two equal; no GLSL exists yet (shaders/README.md).
 #include <algorithm>
 
 #include <glm/vec2.hpp>
