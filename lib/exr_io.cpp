@@ -252,6 +252,14 @@ std::vector<std::string> quantity_names(const std::vector<ScatteringQuantity>& q
   return out;
 }
 
+// A 2D table's quantities, in texel order: its kind's, then a transfer table's shape.
+std::vector<std::string> sun_angle_quantities(SunAngleTableKind kind, bool with_shape) {
+  std::vector<std::string> out{table_kind_name(kind)};
+  if (with_shape)
+    for (const char* name : kTransferMomentNames) out.emplace_back(name);
+  return out;
+}
+
 constexpr ScatteringQuantity kAllQuantities[] = {ScatteringQuantity::rayleigh, ScatteringQuantity::mie,
                                                  ScatteringQuantity::multiple, ScatteringQuantity::multiple_mie};
 
@@ -265,7 +273,14 @@ const char* quantity_meaning(const std::string& quantity) {
            "phase functions at the view-sun cosine), unit solar irradiance, per sr";
   if (quantity == kKindIrradiance)
     return "sky irradiance on a horizontal surface (no direct sun), unit solar irradiance";
-  if (quantity == kKindMultipleTransfer) return "Hillaire 2020 Psi_ms, per unit scattering coefficient";
+  if (quantity == kKindMultipleTransfer)
+    return "Hillaire 2020 Psi_ms: the mean over the sphere of the light of the orders, per unit scattering coefficient";
+  if (quantity == "transfer_up") return "the mean of that light times (1 + w_z) / 2, w_z its direction's upward component";
+  if (quantity == "transfer_sunward")
+    return "the mean of that light times (1 + w_h) / 2, w_h its direction's horizontal component towards the sun";
+  if (quantity == "transfer_zz") return "the mean of that light times w_z^2";
+  if (quantity == "transfer_hh") return "the mean of that light times w_h^2";
+  if (quantity == "transfer_zh") return "the mean of that light times (w_z + w_h)^2 / 2";
   return "?";
 }
 
@@ -469,7 +484,7 @@ void prepare_scattering(PreparedTable& t, const ScatteringLut& lut, const Atmosp
 
 void prepare_sun_angle(PreparedTable& t, const SunAngleTable& table, const AtmosphereParams& params) {
   t.file = table_file(table.kind());
-  t.quantities = {table_kind_name(table.kind())};
+  t.quantities = sun_angle_quantities(table.kind(), table.has_shape());
   t.image.kind = table_kind_name(table.kind());
   t.image.axes = axes_text(sun_angle_axes(table.mu_s_texels(), table.r_texels()));
   t.image.width = table.mu_s_texels();
@@ -675,15 +690,28 @@ std::vector<ScatteringQuantity> quantities_from_channels(const LutFileInfo& info
   return quantities;
 }
 
-void check_sun_angle_channels(const LutFileInfo& info, const std::string& kind, const std::string& path) {
+// The file's quantities: its kind's, and for a multiple_transfer table the light's shape, all
+// five or none (a set baked before the shape existed evaluates its orders isotropically).
+std::vector<std::string> check_sun_angle_channels(const LutFileInfo& info, SunAngleTableKind kind, const std::string& path) {
+  const std::string kind_name = table_kind_name(kind);
   std::set<std::string> left(info.channels.begin(), info.channels.end());
   std::vector<std::string> missing;
-  for (const std::string& c : rgb_channels(kind))
+  for (const std::string& c : rgb_channels(kind_name))
     if (!left.erase(c)) missing.push_back(c);
   if (!missing.empty()) fail(path, "missing channel " + join(missing));
+  if (kind == SunAngleTableKind::multiple_transfer && !left.empty()) {
+    for (const std::string& c : quantity_channels(sun_angle_quantities(kind, true)))
+      if (c.rfind(kind_name + ".", 0) != 0 && !left.erase(c)) missing.push_back(c);
+    if (!missing.empty()) fail(path, "holds part of the light's shape: missing channel " + join(missing));
+    if (left.empty()) return sun_angle_quantities(kind, true);
+  }
   if (!left.empty())
-    fail(path, "unexpected channel " + join(std::vector<std::string>(left.begin(), left.end())) + " (a " + kind +
-                   " table holds " + kind + ".R/.G/.B)");
+    fail(path, "unexpected channel " + join(std::vector<std::string>(left.begin(), left.end())) + " (a " + kind_name +
+                   " table holds " + kind_name + ".R/.G/.B" +
+                   (kind == SunAngleTableKind::multiple_transfer ? ", and optionally transfer_up, transfer_sunward, "
+                                                                  "transfer_zz, transfer_hh and transfer_zh .R/.G/.B)"
+                                                                : ")"));
+  return sun_angle_quantities(kind, false);
 }
 
 // Runs `body`, turning OpenEXR's exceptions into Error naming the file.
@@ -912,8 +940,9 @@ LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
     } else {
       const SunAngleTableKind kind = irradiance ? SunAngleTableKind::sky_irradiance : SunAngleTableKind::multiple_transfer;
       SunAngleTable table = read_sun_angle_exr(path, m.params, kind);
-      check_against_entry(expected, sun_angle_axes(table.mu_s_texels(), table.r_texels()), rgb_channels(l.kind),
-                          m.params.luts.format, {{"mu_s_min", table.mu_s_min()}}, path);
+      check_against_entry(expected, sun_angle_axes(table.mu_s_texels(), table.r_texels()),
+                          quantity_channels(sun_angle_quantities(kind, table.has_shape())), m.params.luts.format,
+                          {{"mu_s_min", table.mu_s_min()}}, path);
       (irradiance ? tables.irradiance : tables.multiple_transfer) = std::move(table);
     }
   }
@@ -1255,23 +1284,23 @@ SunAngleTable read_sun_angle_exr(const std::string& path, const AtmosphereParams
       const Axes want = sun_angle_axes(params.luts.irradiance_mu_s, params.luts.irradiance_r);
       if (axes != want) fail(path, "axes " + info.axes + ", but the parameters ask for " + axes_text(want));
     }
-    check_sun_angle_channels(info, kind_name, path);
+    const std::vector<std::string> names = check_sun_angle_channels(info, kind, path);
     check_pixel_type(in->header(), params.luts.format, path);
     check_hash(info, params, path);
     const double bottom_radius = required_value(info, "bottom_radius", path);
     const double top_radius = required_value(info, "top_radius", path);
     const double mu_s_min = required_value(info, "mu_s_min", path);
     check_radii(bottom_radius, top_radius, params, path, "baked");
-    const std::vector<std::string> names{kind_name};
     const std::vector<double> scales = read_scales(info, names, params.luts.format, path);
 
-    std::vector<float> texels = read_pixels(*in, path, rgb_channels(kind_name));
+    std::vector<float> texels = read_pixels(*in, path, quantity_channels(names));
     const size_t width = size_t(info.width);
     unscale_and_check(texels, names, scales, params.luts.format == StorageFormat::float16, path, [&](size_t t) {
       return "mu_s " + std::to_string(t % width) + ", r " + std::to_string(t / width);
     });
     try {
-      return SunAngleTable(kind, bottom_radius, top_radius, mu_s_min, info.width, info.height, std::move(texels));
+      return SunAngleTable(kind, bottom_radius, top_radius, mu_s_min, info.width, info.height, std::move(texels),
+                           int(names.size()));
     } catch (const Error& e) {
       fail(path, e.what());
     }

@@ -29,6 +29,8 @@ LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatter
     throw Error("LUT set: multiple scattering both in the scattering table and in the multiple table");
   for (int i = 0; i < kComponentCount; ++i)
     for (int c = 0; c < 3; ++c) extinction_lanes_[i][c] = static_cast<float>(extinction_.per_component[i][c]);
+  if (params_.rayleigh) phase_moments_[int(ComponentId::rayleigh)] = atmolut::phase_moments(*params_.rayleigh);
+  if (params_.mie) phase_moments_[int(ComponentId::mie)] = atmolut::phase_moments(*params_.mie);
 }
 
 Rgb LutSet::transmittance_of(const Columns& columns) const {
@@ -318,9 +320,9 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
     for (std::optional<SunAngleTable>* t : {&tables.irradiance, &tables.multiple_transfer}) {
       if (!*t) continue;
       std::vector<float> v = (*t)->texels();
-      detail::round_quantities_to_half(v, 1, scales);
+      detail::round_quantities_to_half(v, (*t)->quantities(), scales);
       **t = SunAngleTable((*t)->kind(), (*t)->bottom_radius(), (*t)->top_radius(), (*t)->mu_s_min(), (*t)->mu_s_texels(),
-                          (*t)->r_texels(), std::move(v));
+                          (*t)->r_texels(), std::move(v), (*t)->quantities());
     }
   }
   return LutSet(params, std::move(od), std::move(tables));

@@ -4,7 +4,33 @@
 #include <cmath>
 #include <numbers>
 
+#include "quadrature.h"
+
 namespace atmolut {
+
+PhaseMoments phase_moments(const Component& component) {
+  // Gauss-Legendre panels graded geometrically towards nu = 1, where a forward peak of width
+  // about (1 - g)^2 / g lives: [-1, 0], then [1 - 4^-k, 1 - 4^-(k+1)] down to 1e-13 of it.
+  static const detail::GaussLegendre rule(16);
+  PhaseMoments out;
+  auto panel = [&](double a, double b) {
+    for (size_t i = 0; i < rule.nodes.size(); ++i) {
+      const double nu = 0.5 * (a + b) + 0.5 * (b - a) * rule.nodes[i];
+      const double w = 0.5 * (b - a) * rule.weights[i] * 2.0 * std::numbers::pi * component_phase(component, nu);
+      out.chi1 += w * nu;
+      out.chi2 += w * 0.5 * (3.0 * nu * nu - 1.0);
+    }
+  };
+  panel(-1.0, 0.0);
+  double lo = 0.0;
+  for (int k = 0; k < 22; ++k) {
+    const double hi = 1.0 - std::pow(4.0, -(k + 1));
+    panel(lo, hi);
+    lo = hi;
+  }
+  panel(lo, 1.0);
+  return out;
+}
 
 double density_at_altitude(const DensityProfile& profile, double altitude_m, double thickness_m) {
   const double h = std::max(altitude_m, 0.0);

@@ -406,14 +406,100 @@ PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, doubl
   return out;
 }
 
+namespace {
+// transfer_source's parts that depend on the point only (taken once per node of a bake's ray).
+struct TransferPoint {
+  Rgb sigma[2];          // Rayleigh's and Mie's scattering coefficients there (0 where unmodelled)
+  float chi1[2], chi2[2];  // 3 chi_1 and 15/2 chi_2 of each
+  float v_z, v_horizontal;  // the view's cosine to the zenith there, and its sine
+};
+TransferPoint transfer_point(const LutSet& luts, const Columns& densities, double mu_v) {
+  const AtmosphereParams& p = luts.params();
+  TransferPoint t{};
+  const ComponentId ids[2] = {ComponentId::rayleigh, ComponentId::mie};
+  for (int i = 0; i < 2; ++i) {
+    const std::optional<Component>& c = i == 0 ? p.rayleigh : p.mie;
+    t.sigma[i] = c ? c->scattering * densities[ids[i]] : Rgb(0.0);
+    t.chi1[i] = float(3.0 * luts.phase_moments(ids[i]).chi1);
+    t.chi2[i] = float(7.5 * luts.phase_moments(ids[i]).chi2);
+  }
+  const double v_z = clamp_cosine(mu_v);
+  t.v_z = float(v_z);
+  t.v_horizontal = float(std::sqrt(std::max(1.0 - v_z * v_z, 0.0)));
+  return t;
+}
+Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu) {
+  if (!shape) return (t.sigma[0] + t.sigma[1]) * psi;
+  // The view in the point's frame: z up, h horizontal towards the sun (any horizontal where the
+  // sun is at the zenith or nadir: the light is symmetric about z there), y the rest.
+  // In float, like the table's texels.
+  const float v_z = t.v_z, limit = t.v_horizontal;
+  const float sun_horizontal2 = float(1.0 - mu_s * mu_s);
+  float v_h = 0.0f;
+  if (sun_horizontal2 > 1e-12f) v_h = std::clamp(float(nu - v_z * mu_s) / std::sqrt(sun_horizontal2), -limit, limit);
+  const float v_y2 = std::max(limit * limit - v_h * v_h, 0.0f);
+  const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
+  const float* m = shape->v;
+  Rgb out(0.0);
+  for (int ch = 0; ch < 3; ++ch) {
+    const float t_vv = m[6 + ch] * zz + m[9 + ch] * hh + m[12 + ch] * zh;  // v.T.v, T traceless
+    const float m_v = m[ch] * v_z + m[3 + ch] * v_h;
+    const float f_r = 1.0f + t.chi1[0] * m_v + t.chi2[0] * t_vv, f_m = 1.0f + t.chi1[1] * m_v + t.chi2[1] * t_vv;
+    out[ch] = psi[ch] * (t.sigma[0][ch] * std::max(f_r, 0.0f) + t.sigma[1][ch] * std::max(f_m, 0.0f));
+  }
+  return out;
+}
+}  // namespace
+
+Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
+                    double mu_s, double nu) {
+  return transfer_source_at(transfer_point(luts, densities, mu_v), psi, shape, mu_s, nu);
+}
+
 Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
                                 double nu, double d, bool ray_hits_ground) {
   thread_local std::vector<CachedNode> cached;
   cache_ray_nodes(base, r, mu, d, ray_hits_ground, cached);
+  const AtmosphereParams& p = base.params();
   Rgb ms(0.0);
-  for (const CachedNode& n : cached) ms += n.scattering * transfer.lookup(n.r_t, mu_s_at(r, mu_s, nu, n.t, n.r_t)) * n.to_start * n.weight;
+  for (const CachedNode& n : cached) {
+    const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
+    LightShape shape;
+    const Rgb psi = transfer.lookup(transfer.radius_weights(n.r_t), mu_s_n, &shape);
+    const Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr,
+                                  densities_at_altitude(p, n.r_t - p.bottom_radius), mu_at(r, mu, n.t, n.r_t), mu_s_n, nu);
+    ms += j * n.to_start * n.weight;
+  }
   return ms;
 }
+
+namespace {
+// A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
+// Psi times its ratio in the sums over the orders computed.
+std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped) {
+  const size_t count = psi.size() / 3;
+  std::vector<float> texels(count * kTransferQuantities * 3);
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double* sums = &shaped[i * kTransferQuantities * 3];
+      float* out = &texels[i * kTransferQuantities * 3];
+      out[c] = static_cast<float>(psi[i * 3 + c]);
+      for (int q = 1; q < kTransferQuantities; ++q)
+        out[q * 3 + c] = sums[c] > 0.0 ? static_cast<float>(psi[i * 3 + c] * (sums[q * 3 + c] / sums[c])) : 0.0f;
+    }
+  return texels;
+}
+
+// Adds light l (already times its direction's weight over 4 pi) that arrives from the direction
+// with components w_z (up) and w_h (towards the sun) to a texel's kTransferQuantities sums, in
+// SunAngleTable's order: Psi, then the five weighted means of LightShape's definition.
+void add_shaped_light(double* sums, const Rgb& l, double w_z, double w_h) {
+  const double weight[kTransferQuantities] = {1.0, 0.5 * (1.0 + w_z), 0.5 * (1.0 + w_h), w_z * w_z, w_h * w_h,
+                                              0.5 * (w_z + w_h) * (w_z + w_h)};
+  for (int q = 0; q < kTransferQuantities; ++q)
+    for (int c = 0; c < 3; ++c) sums[q * 3 + c] += std::max(l[c], 0.0) * weight[q];
+}
+}  // namespace
 
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options) {
   const AtmosphereParams& p = base.params();
@@ -428,13 +514,21 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
     float mu_s;
     float weight[3];
   };
+  struct GatherDirection {
+    float w_z, w_h;        // the direction's components up and towards the sun
+    uint32_t nodes_end;    // its nodes end here in `nodes` (they begin where the last direction's end)
+    int ground;            // its entry in `ground`, or -1 where it reaches the top
+  };
   struct Gather {
+    std::vector<GatherDirection> directions;
     std::vector<Node> nodes;
     std::vector<Node> ground;      // at_r unused: the ground's irradiance is one row
     std::vector<Node> irradiance;  // r = R_g only: the same rays, weighted w_dir mu for the irradiance
   };
   std::vector<Gather> gather(texel_count);
   std::vector<float> psi(texel_count * 3);  // order 2: L_2 with the ground's first reflection
+  // Psi and the light's shape, summed over the orders (kTransferQuantities RGB sums a texel).
+  std::vector<double> shaped(texel_count * kTransferQuantities * 3, 0.0);
   const SunAngleTable layout(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels,
                              std::vector<float>(texel_count * 3, 1.0f));
   parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
@@ -446,12 +540,24 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
       Gather& g = gather[size_t(ri) * mu_s_texels + mi];
       // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the light of the orders is smooth.
       sphere_directions(r, R_g, 6, 8, false, true, dirs);
+      // The single-scattered light arrives with its true phase functions (Hillaire 2020, eq. 6,
+      // takes them isotropic: earth's p95 was 13.6 % against 10.9 %), each normalised over these
+      // 96 directions so that the sphere mean keeps the light's energy though the Mie peak falls
+      // between directions.
+      double norm_r = 0.0, norm_m = 0.0;
+      for (const Direction& dir : dirs) {
+        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+        if (p.rayleigh) norm_r += dir.weight * component_phase(*p.rayleigh, nu);
+        if (p.mie) norm_m += dir.weight * component_phase(*p.mie, nu);
+      }
       Rgb l2(0.0);
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
         const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
         const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
-        Rgb lf = (single.rayleigh + single.mie) / (4.0 * kPi);  // isotropic phase (Hillaire 2020, eq. 6)
+        Rgb lf(0.0);
+        if (p.rayleigh && norm_r > 0.0) lf += single.rayleigh * (component_phase(*p.rayleigh, nu) / norm_r);
+        if (p.mie && norm_m > 0.0) lf += single.mie * (component_phase(*p.mie, nu) / norm_m);
         const double w = dir.weight / (4.0 * kPi);
         if (dir.hits_ground) {
           const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
@@ -460,7 +566,10 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
           const Rgb wg = t * (w / kPi) * p.ground_albedo;
           g.ground.push_back({{}, float(mu_s_g), {float(wg.r), float(wg.g), float(wg.b)}});
         }
+        const int ground_entry = dir.hits_ground ? int(g.ground.size()) - 1 : -1;
         l2 += lf * w;
+        const double w_h = dir.sin_theta * dir.cos_phi;
+        add_shaped_light(&shaped[(size_t(ri) * mu_s_texels + mi) * kTransferQuantities * 3], lf * w, dir.mu, w_h);
         cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
         for (const CachedNode& n : cached) {
           const Rgb wn = n.scattering * n.to_start * (n.weight * w);
@@ -471,6 +580,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
             g.irradiance.push_back({g.nodes.back().at_r, mu_s_n, {float(we.r), float(we.g), float(we.b)}});
           }
         }
+        g.directions.push_back({float(dir.mu), float(w_h), uint32_t(g.nodes.size()), ground_entry});
       }
       for (int c = 0; c < 3; ++c) psi[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(l2[c]);
     }
@@ -508,8 +618,22 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
     std::vector<double> row_step(r_texels, 0.0);
     parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
       for (size_t i = size_t(ri) * mu_s_texels; i < size_t(ri + 1) * mu_s_texels; ++i) {
-        const Rgb v = gathered(gather[i].nodes, from_last) +
-                      gathered(gather[i].ground, [&](const Node& n) { return ground_table.lookup(at_ground, n.mu_s); });
+        // Direction by direction, for the light's shape.
+        const Gather& g = gather[i];
+        Rgb v(0.0);
+        uint32_t begin = 0;
+        for (const GatherDirection& dir : g.directions) {
+          Rgb l(0.0);
+          for (uint32_t k = begin; k < dir.nodes_end; ++k)
+            l += Rgb(g.nodes[k].weight[0], g.nodes[k].weight[1], g.nodes[k].weight[2]) * from_last(g.nodes[k]);
+          begin = dir.nodes_end;
+          if (dir.ground >= 0) {
+            const Node& n = g.ground[dir.ground];
+            l += Rgb(n.weight[0], n.weight[1], n.weight[2]) * ground_table.lookup(at_ground, n.mu_s);
+          }
+          v += l;
+          add_shaped_light(&shaped[i * kTransferQuantities * 3], l, dir.w_z, dir.w_h);
+        }
         for (int c = 0; c < 3; ++c) {
           next[i * 3 + c] = float(std::max(v[c], 0.0));
           total[i * 3 + c] += next[i * 3 + c];
@@ -532,9 +656,8 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         total[i] += psi[i] * geometric_tail_factor(sum_last[i % 3], sum_before[i % 3]);
     }
   }
-  std::vector<float> texels(texel_count * 3);
-  for (size_t i = 0; i < texels.size(); ++i) texels[i] = static_cast<float>(total[i]);
-  return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels, std::move(texels));
+  return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels,
+                       shaped_texels(total, shaped), kTransferQuantities);
 }
 
 ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
@@ -564,18 +687,27 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     const Columns start = od.ray_start_column(row.r, row.mu, row.hits_ground);
     std::vector<double> r_t(nodes.size());
     std::vector<Columns> to_start(nodes.size()), dens(nodes.size());
-    std::vector<Rgb> sigma_s(nodes.size()), t_start(nodes.size());
-    std::vector<SunAngleTable::RadiusWeights> transfer_r(multiple.transfer ? nodes.size() : 0);
     std::vector<OpticalDepthLut::RadiusRow> od_rows(nodes.size());
     for (size_t k = 0; k < nodes.size(); ++k) {
       r_t[k] = radius_at(row.r, row.mu, nodes[k].t);
       to_start[k] = od.column_along_from(start, row.r, row.mu, nodes[k].t, row.hits_ground);
       dens[k] = densities_at_altitude(p, r_t[k] - R_g);
-      sigma_s[k] = scattering_coefficient(p, dens[k]);
-      t_start[k] = base.transmittance_of(to_start[k]);
-      if (multiple.transfer) transfer_r[k] = multiple.transfer->radius_weights(r_t[k]);
       od_rows[k] = od.radius_row(r_t[k]);
     }
+    // The orders' light at the same nodes: Psi_ms(r, mu_s) (Hillaire 2020) scattered towards
+    // the view through the light's shape (transfer_source). (A rule of 4 nodes a piece instead
+    // of 8 saved 0.2 s of earth's bake but lost the seed's thick blue: p95 24 % -> 81 %.)
+    struct MsNode {
+      Rgb weight;  // T(camera, node) times the rule's weight
+      TransferPoint point;
+      SunAngleTable::RadiusWeights at_r;
+    };
+    std::vector<MsNode> ms_nodes;
+    if (multiple.transfer)
+      for (size_t k = 0; k < nodes.size(); ++k)
+        ms_nodes.push_back({base.transmittance_of(to_start[k]) * nodes[k].weight,
+                            transfer_point(base, dens[k], mu_at(row.r, row.mu, nodes[k].t, r_t[k])),
+                            multiple.transfer->radius_weights(r_t[k])});
     const ScatteringLut::RayWeights source_row =
         multiple.table ? multiple.table->ray_weights(row.r, row.mu, row.hits_ground) : ScatteringLut::RayWeights{};
     // The row's texels, sun by sun: those whose ray crosses the shadow's edge are integrated
@@ -609,13 +741,15 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         sr[j] += t * w_r;
         sm[j] += t * w_m;
       }
-      if (multiple.transfer) {
-        // Hillaire 2020: multiple scattering sigma_s(x) Psi_ms(r, mu_s) at every point, isotropic.
-        const Rgb w_ms = sigma_s[k] * t_start[k] * nodes[k].weight;
-        for (int j = 0; j < texel_count; ++j) {
-          const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
-          ms[j] += w_ms * multiple.transfer->lookup(transfer_r[k], mu_s_t);
-        }
+    }
+    for (size_t k = 0; k < ms_nodes.size(); ++k) {
+      const MsNode& n = ms_nodes[k];
+      const bool shaped = multiple.transfer->has_shape();
+      for (int j = 0; j < texel_count; ++j) {
+        const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
+        LightShape shape;
+        const Rgb psi = multiple.transfer->lookup(n.at_r, mu_s_t, shaped ? &shape : nullptr);
+        ms[j] += n.weight * transfer_source_at(n.point, psi, shaped ? &shape : nullptr, mu_s_t, nu_of[j]);
       }
     }
     for (int j = 0; j < texel_count; ++j) {
@@ -772,6 +906,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   std::vector<float> sum_mie;  // order 2's Mie-by-Mie light without its kernel (split_mie)
   std::vector<float> psi(transfer ? size_t(transfer_mu_s) * transfer_r * 3 : 0, 0.0f);
   std::vector<float> psi_last(psi.size(), 0.0f);  // the last order's part of psi
+  std::vector<double> shaped(transfer ? psi.size() * kTransferQuantities : 0, 0.0);  // the light's shape, as in the fast bake
   Rgb added_before(0.0);
   for (int n = 2; n <= max_order; ++n) {
     // The light of order n - 1 arriving at radius r from direction dir (looking along it), and,
@@ -985,8 +1120,11 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
           sphere_directions(r, R_g, 8, kDensityAzimuths, false, true, dirs);
           Rgb mean(0.0);
+          double* sums = &shaped[(size_t(ri) * transfer_mu_s + mi) * kTransferQuantities * 3];
           for (const Direction& dir : dirs) {
-            mean += incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));
+            const Rgb l = incoming_light(r, mu_s, dir) * (dir.weight / (4.0 * kPi));
+            mean += l;
+            add_shaped_light(sums, l, dir.mu, dir.sin_theta * dir.cos_phi);
           }
           for (int c = 0; c < 3; ++c) {
             psi[(size_t(ri) * transfer_mu_s + mi) * 3 + c] += static_cast<float>(mean[c]);
@@ -1061,7 +1199,8 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   }
 
   if (transfer)
-    *transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, transfer_mu_s, transfer_r, std::move(psi));
+    *transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, transfer_mu_s, transfer_r,
+                              shaped_texels(std::vector<double>(psi.begin(), psi.end()), shaped), kTransferQuantities);
   // The returned table: single scattering per component and the sum of orders >= 2.
   const size_t nq_in = single.quantities().size();
   std::vector<ScatteringQuantity> quantities = single.quantities();

@@ -123,6 +123,16 @@ double geometric_tail_factor(double last_sum, double before_sum);
 // 0.15 at its start, end or closest approach (every point behind the terminator is inside).
 bool near_shadow(double r, double mu, double mu_s, double nu, double d);
 
+// The light of the orders that a point scatters towards a view (the fast mode's last
+// scattering, per unit solar irradiance and metre): sum over the scattering components of
+// sigma_c Psi [1 + 3 chi1_c m.v + 15/2 chi2_c v.T.v], clamped at 0 per component, with m and T
+// the light's shape (LightShape) and v the view in the frame (z, h, y) at the point: its
+// harmonics up to l = 2 through each phase function (Funk-Hecke), exact for Rayleigh, whose
+// phase has none above. Without a shape (nullptr), sigma_s Psi: isotropic (Hillaire 2020).
+// The phase moments are luts.phase_moments().
+Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
+                    double mu_s, double nu);
+
 // Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
                    double nu, bool ray_hits_ground);

@@ -182,39 +182,77 @@ SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {
   return {wy.i0, wy.i1, static_cast<float>(wy.w)};
 }
 
-Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s) const {
+Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shape) const {
   const AxisWeight wx = axis_weight(sun_angle_mu_s_index(mu_s_min_, mu_s, mu_s_texels_), 0, mu_s_texels_ - 1);
   const float fx = static_cast<float>(wx.w);
-  const float* a0 = &log_texels_[(size_t(wy.i0) * mu_s_texels_ + wx.i0) * 3];
-  const float* a1 = &log_texels_[(size_t(wy.i0) * mu_s_texels_ + wx.i1) * 3];
-  const float* b0 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i0) * 3];
-  const float* b1 = &log_texels_[(size_t(wy.i1) * mu_s_texels_ + wx.i1) * 3];
-  float v[3];
-  for (int c = 0; c < 3; ++c) {
-    const float row0 = a0[c] + (a1[c] - a0[c]) * fx, row1 = b0[c] + (b1[c] - b0[c]) * fx;
-    v[c] = row0 + (row1 - row0) * wy.w;
+  const float w[4] = {(1.0f - fx) * (1.0f - wy.w), fx * (1.0f - wy.w), (1.0f - fx) * wy.w, fx * wy.w};
+  const size_t corner[4] = {size_t(wy.i0) * mu_s_texels_ + wx.i0, size_t(wy.i0) * mu_s_texels_ + wx.i1,
+                            size_t(wy.i1) * mu_s_texels_ + wx.i0, size_t(wy.i1) * mu_s_texels_ + wx.i1};
+  // Psi's logs (4 floats, the last unused), then with the shape its 15 ratios (and one unused).
+  const int vectors = shape && has_shape() ? 5 : 1;
+  detail::Float4 acc[5] = {};
+  for (int j = 0; j < 4; ++j) {
+    const float* t = &blend_texels_[corner[j] * blend_stride_];
+    for (int v = 0; v < vectors; ++v) {
+      detail::Float4 a;
+      std::memcpy(&a, t + 4 * v, sizeof a);
+      acc[v] += w[j] * a;
+    }
   }
-  const detail::Float4 e = detail::exp4(detail::Float4{v[0], v[1], v[2], 0.0f});
+  if (shape) {
+    *shape = LightShape{};
+    for (int i = 0; i < 15 && vectors == 5; ++i) shape->v[i] = acc[1 + i / 4][i % 4];
+  }
+  const detail::Float4 e = detail::exp4(acc[0]);
   return Rgb(e[0], e[1], e[2]);
 }
 
 Rgb SunAngleTable::lookup(double r, double mu_s) const { return lookup(radius_weights(r), mu_s); }
 
 SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min,
-                             int mu_s_texels, int r_texels, std::vector<float> texels)
+                             int mu_s_texels, int r_texels, std::vector<float> texels, int quantities)
     : kind_(kind),
       bottom_radius_(bottom_radius),
       top_radius_(top_radius),
       mu_s_min_(mu_s_min),
       mu_s_texels_(mu_s_texels),
       r_texels_(r_texels),
+      quantities_(quantities),
       texels_(std::move(texels)) {
-  if (mu_s_texels_ < 2 || r_texels_ < 2) throw Error(std::string(table_kind_name(kind)) + " LUT: each axis needs at least 2 texels");
-  if (!(mu_s_min_ >= -1.0 && mu_s_min_ < 1.0)) throw Error(std::string(table_kind_name(kind)) + " LUT: mu_s_min outside [-1, 1)");
-  if (texels_.size() != size_t(mu_s_texels_) * r_texels_ * 3)
-    throw Error(std::string(table_kind_name(kind)) + " LUT: " + std::to_string(texels_.size()) + " values for " +
-                std::to_string(mu_s_texels_) + " x " + std::to_string(r_texels_) + " RGB texels");
-  log_texels_ = floored_logs(texels_, 3);
+  const std::string name = table_kind_name(kind);
+  if (mu_s_texels_ < 2 || r_texels_ < 2) throw Error(name + " LUT: each axis needs at least 2 texels");
+  if (!(mu_s_min_ >= -1.0 && mu_s_min_ < 1.0)) throw Error(name + " LUT: mu_s_min outside [-1, 1)");
+  if (quantities_ != 1 && !(kind_ == SunAngleTableKind::multiple_transfer && quantities_ == kTransferQuantities))
+    throw Error(name + " LUT: " + std::to_string(quantities_) + " quantities (1, or " +
+                std::to_string(kTransferQuantities) + " for a multiple_transfer table with the light's shape)");
+  const size_t count = size_t(mu_s_texels_) * r_texels_;
+  if (texels_.size() != count * 3 * quantities_)
+    throw Error(name + " LUT: " + std::to_string(texels_.size()) + " values for " + std::to_string(mu_s_texels_) + " x " +
+                std::to_string(r_texels_) + " texels of " + std::to_string(quantities_) + " RGB quantities");
+  std::vector<float> first(count * 3);
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < 3; ++c) first[i * 3 + c] = texels_[i * 3 * quantities_ + c];
+  const std::vector<float> logs = floored_logs(first, 3);
+  blend_stride_ = has_shape() ? 20 : 4;
+  blend_texels_.assign(count * blend_stride_, 0.0f);
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < 3; ++c) blend_texels_[i * blend_stride_ + c] = logs[i * 3 + c];
+  if (!has_shape()) return;
+  // The five weighted means as ratios to Psi, turned into the LightShape's moments; a texel
+  // without light (the night side) takes the isotropic shape, all zero.
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float* q = &texels_[i * 3 * quantities_ + c];
+      const double psi = q[0];
+      if (!(psi > 0.0)) continue;
+      const double up = q[3] / psi, sunward = q[6] / psi, zz = q[9] / psi, hh = q[12] / psi, zh = q[15] / psi;
+      float* out = &blend_texels_[i * blend_stride_ + 4];
+      out[0 * 3 + c] = float(2.0 * up - 1.0);
+      out[1 * 3 + c] = float(2.0 * sunward - 1.0);
+      out[2 * 3 + c] = float(zz - 1.0 / 3.0);
+      out[3 * 3 + c] = float(hh - 1.0 / 3.0);
+      out[4 * 3 + c] = float(zh - 0.5 * (zz + hh));
+    }
 }
 
 }  // namespace atmolut

@@ -738,11 +738,14 @@ ScatteringLut make_scattering(const AtmosphereParams& p, std::vector<ScatteringQ
 }
 
 // multiple_transfer has no size in the parameters: 6 x 5 texels, unlike the irradiance table.
-SunAngleTable make_sun_table(const AtmosphereParams& p, SunAngleTableKind kind) {
+// It holds the light's shape (kTransferQuantities quantities) unless `with_shape` is false, as
+// in sets baked before the shape existed.
+SunAngleTable make_sun_table(const AtmosphereParams& p, SunAngleTableKind kind, bool with_shape = true) {
   const bool irradiance = kind == SunAngleTableKind::sky_irradiance;
   const int mu_s = irradiance ? p.luts.irradiance_mu_s : 6, r = irradiance ? p.luts.irradiance_r : 5;
+  const int quantities = irradiance || !with_shape ? 1 : kTransferQuantities;
   return SunAngleTable(kind, p.bottom_radius, p.top_radius, irradiance ? -0.25 : -0.5, mu_s, r,
-                       pattern_texels(size_t(mu_s) * size_t(r), 1));
+                       pattern_texels(size_t(mu_s) * size_t(r), size_t(quantities)), quantities);
 }
 
 const std::vector<ScatteringQuantity> kAll{ScatteringQuantity::rayleigh, ScatteringQuantity::mie,
@@ -809,7 +812,8 @@ void expect_same_sun_table(const SunAngleTable& original, const SunAngleTable& l
   EXPECT_EQ(original.mu_s_min(), loaded.mu_s_min());
   EXPECT_EQ(original.mu_s_texels(), loaded.mu_s_texels());
   EXPECT_EQ(original.r_texels(), loaded.r_texels());
-  const std::vector<float> want = half ? half_rounded(original.texels(), 1) : original.texels();
+  EXPECT_EQ(original.quantities(), loaded.quantities());
+  const std::vector<float> want = half ? half_rounded(original.texels(), size_t(original.quantities())) : original.texels();
   EXPECT_TRUE(same_bits(want, loaded.texels()));
 }
 
@@ -985,8 +989,36 @@ TEST_F(InScatterExrTest, EveryTableFloat32RoundTripIsBitExact) {
   EXPECT_EQ(mt.axes, "mu_s=6,r=5");
   EXPECT_EQ(mt.format, "float32");
   EXPECT_EQ(mt.values.at("mu_s_min"), -0.5);
-  EXPECT_EQ(std::set<std::string>(mt.channels.begin(), mt.channels.end()),
-            (std::set<std::string>{"multiple_transfer.R", "multiple_transfer.G", "multiple_transfer.B"}));
+  std::set<std::string> want{"multiple_transfer.R", "multiple_transfer.G", "multiple_transfer.B"};
+  for (const char* q : kTransferMomentNames)
+    for (const char* c : {".R", ".G", ".B"}) want.insert(std::string(q) + c);
+  EXPECT_EQ(std::set<std::string>(mt.channels.begin(), mt.channels.end()), want);
+  const auto planes_mt = read_planes(d / kMultipleTransferFile, w, hgt);
+  EXPECT_EQ(planes_mt.at("transfer_zz.G")[size_t(2 * 6 + 4)],
+            set.multiple_transfer()->texels()[(size_t(2 * 6 + 4) * kTransferQuantities + 3) * 3 + 1]);
+}
+
+// A multiple_transfer file of a set baked before the light's shape existed (Psi alone) loads,
+// and its orders scatter isotropically; a file with part of the shape is refused.
+TEST_F(InScatterExrTest, TransferTableWithoutShapeLoads) {
+  const AtmosphereParams p = inscatter_params(StorageFormat::float32);
+  InScatterTables tables = all_tables(p);
+  tables.multiple_transfer = make_sun_table(p, SunAngleTableKind::multiple_transfer, false);
+  const LutSet set = inscatter_set(p, std::move(tables));
+  const fs::path d = dir_ / "psi_only";
+  write_lut_set(set, d.string());
+  const LutSet loaded = load_lut_set(d.string());
+  ASSERT_TRUE(loaded.multiple_transfer());
+  EXPECT_FALSE(loaded.multiple_transfer()->has_shape());
+  expect_same_tables(set, loaded, false);
+
+  const fs::path full = dir_ / "shaped";
+  write_lut_set(inscatter_set(p, all_tables(p)), full.string());
+  rewrite_exr(full / kMultipleTransferFile, drop_channels({"transfer_zz.G"}));
+  EXPECT_CONTAINS(error_of([&] {
+                    read_sun_angle_exr((full / kMultipleTransferFile).string(), p, SunAngleTableKind::multiple_transfer);
+                  }),
+                  "holds part of the light's shape: missing channel transfer_zz.G");
 }
 
 TEST_F(InScatterExrTest, EveryTableFloat16RoundTripEqualsTheRoundedTables) {
@@ -1201,9 +1233,12 @@ TEST_F(InScatterExrTest, ManifestDescribesEveryTable) {
   const json& mt = m["luts"][3];
   EXPECT_EQ(mt["kind"], "multiple_transfer");
   EXPECT_EQ(mt["axes"], json({{"mu_s", 6}, {"r", 5}}));
-  EXPECT_EQ(mt["channels"][2]["meaning"], "Hillaire 2020 Psi_ms, per unit scattering coefficient");
+  EXPECT_EQ(mt["channels"][2]["meaning"],
+            "Hillaire 2020 Psi_ms: the mean over the sphere of the light of the orders, per unit scattering coefficient");
+  EXPECT_EQ(mt["channels"][3]["name"], "transfer_up.R");
+  EXPECT_EQ(mt["channels"].size(), size_t(3 * kTransferQuantities));
   EXPECT_EQ(mt["bake_seconds"], 2.5);
-  EXPECT_EQ(mt["bytes"], 6 * 5 * 3 * 4);
+  EXPECT_EQ(mt["bytes"], 6 * 5 * 3 * kTransferQuantities * 4);
 
   const json& mod = m["modelled"];
   EXPECT_EQ(mod["components"], json({"rayleigh", "mie", "ozone"}));

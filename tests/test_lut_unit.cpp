@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <vector>
 
 #include <atmolut/error.h>
 #include <atmolut/geometry.h>
@@ -11,6 +13,8 @@
 #include <atmolut/parametrization.h>
 
 #include "../lib/fast_exp.h"
+#include "../lib/quadrature.h"
+#include "../lib/scattering_bake.h"
 
 using namespace atmolut;
 
@@ -130,5 +134,118 @@ TEST(FastExp, MatchesLibmAndClampsTheEnds) {
   for (int i : {2, 3}) {
     EXPECT_TRUE(std::isfinite(ends[i]));
     EXPECT_GT(ends[i], 1e38f);
+  }
+}
+
+// ---- the fast mode's last scattering through the light's shape
+
+TEST(PhaseMoments, MatchClosedForms) {
+  Component c;
+  c.phase = PhaseKind::rayleigh;
+  PhaseMoments m = phase_moments(c);
+  EXPECT_NEAR(m.chi1, 0.0, 1e-12);
+  EXPECT_NEAR(m.chi2, 0.1, 1e-12);  // 3/(16 pi) (1 + nu^2) = (1 + P_2 / 2) / (4 pi)
+  // Henyey-Greenstein's Legendre moments are g^l, also for a forward peak 0.6 degrees wide.
+  c.phase = PhaseKind::henyey_greenstein;
+  for (double g : {0.0, 0.5, 0.85, 0.99}) {
+    c.g = g;
+    m = phase_moments(c);
+    EXPECT_NEAR(m.chi1, g, 1e-9) << g;
+    EXPECT_NEAR(m.chi2, g * g, 1e-9) << g;
+  }
+  // Cornette-Shanks against a plain midpoint rule of 2e6 steps in nu.
+  c.phase = PhaseKind::cornette_shanks;
+  c.g = 0.8;
+  double chi1 = 0.0, chi2 = 0.0;
+  const int n = 2000000;
+  for (int i = 0; i < n; ++i) {
+    const double nu = -1.0 + (i + 0.5) * 2.0 / n;
+    const double w = 2.0 * std::numbers::pi * cornette_shanks_phase(nu, 0.8) * 2.0 / n;
+    chi1 += w * nu;
+    chi2 += w * 0.5 * (3.0 * nu * nu - 1.0);
+  }
+  m = phase_moments(c);
+  EXPECT_NEAR(m.chi1, chi1, 1e-7);
+  EXPECT_NEAR(m.chi2, chi2, 1e-7);
+}
+
+namespace {
+// A light field over the directions w = (w_z, w_h, w_y) it comes from (z up, h towards the sun
+// horizontally), even in w_y, and the six sphere means a transfer texel holds for it.
+struct Field {
+  double mu_s;
+  int harmonics;  // 2: only l <= 2 (a quadratic form); else a sun-ward peak too
+  double operator()(double w_z, double w_h, double /*w_y*/) const {
+    const double s_h = std::sqrt(1.0 - mu_s * mu_s), ws = w_z * mu_s + w_h * s_h;
+    double l = 1.0 + 0.4 * w_z + 0.3 * w_z * w_z - 0.2 * w_h * w_z + 0.25 * w_h;
+    if (harmonics != 2) l += 2.0 * std::exp(8.0 * (ws - 1.0)) + 0.5 * std::max(w_z, 0.0);
+    return l;
+  }
+};
+template <class F>
+void over_sphere(F&& f) {  // Gauss-Legendre in w_z (400 nodes) times 720 azimuths
+  static const detail::GaussLegendre rule(400);
+  for (size_t i = 0; i < rule.nodes.size(); ++i) {
+    const double w_z = rule.nodes[i], s = std::sqrt(1.0 - w_z * w_z);
+    for (int k = 0; k < 720; ++k) {
+      const double phi = (k + 0.5) * 2.0 * std::numbers::pi / 720;
+      f(w_z, s * std::cos(phi), s * std::sin(phi), rule.weights[i] * 2.0 * std::numbers::pi / 720);
+    }
+  }
+}
+}  // namespace
+
+// Rayleigh's phase function has harmonics up to l = 2 only, so its last scattering through the
+// light's shape is exact for any light; a Henyey-Greenstein component's is exact for light of
+// harmonics up to 2. Both against the direct integral of sigma P(v . w) L(w) over the sphere,
+// for views up, down, along the horizon towards and away from the sun and across.
+TEST(TransferSource, ExactWhereThePhaseOrTheLightStopsAtL2) {
+  for (int kind = 0; kind < 2; ++kind) {
+    AtmosphereParams p = preset("earth");
+    p.ozone.reset();
+    p.luts.transmittance_mu = 32;
+    p.luts.transmittance_r = 8;
+    Component c;
+    c.scattering = Rgb(1.0, 2.0, 3.0);
+    c.phase = kind == 0 ? PhaseKind::rayleigh : PhaseKind::henyey_greenstein;
+    c.g = 0.7;
+    p.rayleigh.reset();
+    p.mie.reset();
+    (kind == 0 ? p.rayleigh : p.mie) = c;
+    const Field field{0.3, kind == 0 ? 0 : 2};
+    double means[6] = {};
+    over_sphere([&](double w_z, double w_h, double w_y, double w) {
+      const double l = field(w_z, w_h, w_y) * w / (4.0 * std::numbers::pi);
+      const double weights[6] = {1.0, 0.5 * (1.0 + w_z), 0.5 * (1.0 + w_h), w_z * w_z, w_h * w_h, 0.5 * (w_z + w_h) * (w_z + w_h)};
+      for (int q = 0; q < 6; ++q) means[q] += l * weights[q];
+    });
+    std::vector<float> texels;
+    for (int t = 0; t < 4; ++t)
+      for (int q = 0; q < kTransferQuantities; ++q)
+        for (int ch = 0; ch < 3; ++ch) texels.push_back(float(means[q]));
+    InScatterTables tables;
+    tables.multiple_transfer =
+        SunAngleTable(SunAngleTableKind::multiple_transfer, p.bottom_radius, p.top_radius, -1.0, 2, 2, texels, kTransferQuantities);
+    const LutSet luts(p, bake_optical_depth_lut(p), tables);
+    LightShape shape;
+    const Rgb psi = luts.multiple_transfer()->lookup(luts.multiple_transfer()->radius_weights(p.bottom_radius), 0.3, &shape);
+    EXPECT_NEAR(psi.r, means[0], 1e-6 * means[0]);
+    Columns density;
+    density[kind == 0 ? ComponentId::rayleigh : ComponentId::mie] = 1.0;
+    const double s_h = std::sqrt(1.0 - 0.09);
+    const double views[][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0.6, 0.48, 0.64}, {-0.3, -0.8, 0.5196152422706632}};  // unit vectors
+    for (const auto& v : views) {
+      double direct = 0.0;
+      over_sphere([&](double w_z, double w_h, double w_y, double w) {
+        direct += component_phase(c, v[0] * w_z + v[1] * w_h + v[2] * w_y) * field(w_z, w_h, w_y) * w;
+      });
+      const double nu = v[0] * 0.3 + v[1] * s_h;
+      const Rgb j = detail::transfer_source(luts, psi, &shape, density, v[0], 0.3, nu);
+      for (int ch = 0; ch < 3; ++ch)
+        EXPECT_NEAR(j[ch], c.scattering[ch] * direct, 2e-6 * c.scattering[ch] * direct)
+            << (kind == 0 ? "rayleigh" : "hg") << " view " << v[0] << " " << v[1] << " " << v[2];
+      // Without the shape: isotropic, sigma Psi.
+      EXPECT_NEAR(detail::transfer_source(luts, psi, nullptr, density, v[0], 0.3, nu).g, c.scattering.g * psi.g, 1e-12);
+    }
   }
 }

@@ -132,22 +132,24 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 
 #ifdef ATMOLUT_LONG_TESTS
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.16, 0.6}, Bounds{"mars", 0.019, 0.025, 0.5, 1.0},
+                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.07, 0.21}, Bounds{"mars", 0.019, 0.025, 0.32, 0.75},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
 // earth exact p95 2.4e-2 max 4.7e-2 (4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 0.151 max 0.559 (0.18 and
-// 0.58 with Hillaire's geometric series); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
+// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 8.1e-2 max 0.203 (0.151 and
+// 0.559 with an isotropic last scattering and order 1's light taken isotropic too, 0.18 and 0.58
+// with Hillaire's geometric series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.461 max 0.90
-// (0.45 and 0.90 with the series). The 2 % noise hides the targets (exact 1 % p95, 2 %
-// max): the long test's 0.3 % runs measure earth exact p95 0.96 %, max 1.65 % (met); mars p95
-// 1.7 %, max 2.2 % (not met); fast's errors (target 5 % p95) are its isotropic phase.
+// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.309 max 0.725
+// (0.461 and 0.90 isotropic). The 2 % noise hides the targets (exact 1 % p95, 2 % max):
+// the long test's 0.3 % runs measure earth exact p95 0.96 %, max 1.65 % (met); mars p95 1.7 %,
+// max 2.2 % (not met); fast (target 5 % p95) earth p95 6.5 %, max 20 %, mars 30 % and 73 %: its
+// intermediate orders scatter isotropically, and its last sees the light to l = 2 only.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.17, 0.62}, Bounds{"mars", 0.031, 0.074, 0.5, 1.0}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.085, 0.21}, Bounds{"mars", 0.031, 0.074, 0.32, 0.75}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 

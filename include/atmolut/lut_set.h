@@ -19,7 +19,7 @@ struct InScatterTables {
   // multiple_table_sizes, finer in nu and mu_s than `scattering`, which twilight needs.
   std::optional<ScatteringLut> multiple;
   std::optional<SunAngleTable> irradiance;              // sky irradiance on a horizontal surface
-  std::optional<SunAngleTable> multiple_transfer;       // fast mode: Psi_ms over (r, mu_s)
+  std::optional<SunAngleTable> multiple_transfer;       // Psi_ms over (r, mu_s), and the light's shape (LightShape)
   BakeRecord record;
 };
 
@@ -44,6 +44,8 @@ class LutSet {
   const std::optional<SunAngleTable>& irradiance() const { return tables_.irradiance; }
   const std::optional<SunAngleTable>& multiple_transfer() const { return tables_.multiple_transfer; }
   const BakeRecord& record() const { return tables_.record; }
+  // Legendre moments of each component's phase function (0 where unmodelled), taken once.
+  const PhaseMoments& phase_moments(ComponentId id) const { return phase_moments_[static_cast<int>(id)]; }
   BakeRecord& mutable_record() { return tables_.record; }
 
   // Transmittance from (r, mu) to the top (a ray that does not hit the ground).
@@ -90,6 +92,7 @@ class LutSet {
   // three multiply-adds.
   alignas(16) float extinction_lanes_[kComponentCount][4] = {};
   InScatterTables tables_;
+  PhaseMoments phase_moments_[kComponentCount];
 };
 
 // Bakes every table the parameters' scene needs.

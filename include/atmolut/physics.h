@@ -36,6 +36,14 @@ inline double component_phase(const Component& component, double nu) {
   return 0.0;
 }
 
+// The first two Legendre moments chi_l = 2 pi int P(nu) P_l(nu) dnu of a component's phase
+// function (chi_0 = 1): a light field's l-th harmonic scatters into chi_l times itself
+// (Funk-Hecke). Rayleigh 0 and 1/10 (it has no higher harmonics), Henyey-Greenstein g and g^2.
+struct PhaseMoments {
+  double chi1 = 0.0, chi2 = 0.0;
+};
+PhaseMoments phase_moments(const Component& component);
+
 // Column density (metres of air at peak density) of each component, indexed by ComponentId;
 // unmodelled components stay 0.
 struct Columns {

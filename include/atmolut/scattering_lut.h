@@ -92,9 +92,27 @@ class ScatteringLut {
 // What a 2D table over (r, mu_s) holds.
 enum class SunAngleTableKind {
   sky_irradiance,          // irradiance of the sky (all modelled orders) on a horizontal surface
-  multiple_transfer,       // fast mode: Psi_ms (Hillaire 2020), per unit scattering coefficient
+  multiple_transfer,       // Psi_ms (Hillaire 2020), per unit scattering coefficient, and the light's shape
 };
 const char* table_kind_name(SunAngleTableKind kind);  // "irradiance", "multiple_transfer"
+
+// The angular shape of the light of the orders at a point, which a multiple_transfer table may
+// hold besides its mean Psi (the fast mode's last scattering takes the phase functions through
+// it). In the frame of the local zenith z, the horizontal h towards the sun and y = z x h (the
+// light is even in y), five more sphere means of the light L(w) over the directions w it comes
+// from, each with a weight in [0, 1] so that they stay light (positive, and blended like it):
+//   up <L (1 + w_z) / 2>, sunward <L (1 + w_h) / 2>, zz <L w_z^2>, hh <L w_h^2>,
+//   zh <L (w_z + w_h)^2 / 2>.
+// A table holding them has kTransferQuantities quantities: Psi, then these five.
+inline constexpr int kTransferQuantities = 6;
+inline constexpr const char* kTransferMomentNames[5] = {"transfer_up", "transfer_sunward", "transfer_zz",
+                                                        "transfer_hh", "transfer_zh"};
+// The shape relative to Psi, per channel c (index k * 3 + c): k = 0, 1 the first moment
+// <L w> / Psi along z and h; k = 2, 3, 4 the traceless second moment <L w w^T> / Psi - I / 3 as
+// zz, hh and zh (yy = -zz - hh).
+struct LightShape {
+  float v[15] = {};
+};
 
 // RGB over (r, mu_s), width = mu_s texels, height = r texels (parametrization.h: rho-uniform in r
 // over the whole shell, affine in mu_s over [mu_s_min, 1], texel-centre rule), blended in log
@@ -102,9 +120,11 @@ const char* table_kind_name(SunAngleTableKind kind);  // "irradiance", "multiple
 class SunAngleTable {
  public:
   SunAngleTable() = default;
-  // texels: ((r_i * mu_s_texels + mu_s_i) * 3 + c). Throws Error if the sizes do not match.
+  // texels: (((r_i * mu_s_texels + mu_s_i) * quantities + q) * 3 + c). quantities is 1, or
+  // kTransferQuantities for a multiple_transfer table with the light's shape. Throws Error if
+  // the sizes do not match.
   SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min, int mu_s_texels,
-                int r_texels, std::vector<float> texels);
+                int r_texels, std::vector<float> texels, int quantities = 1);
 
   SunAngleTableKind kind() const { return kind_; }
   double bottom_radius() const { return bottom_radius_; }
@@ -113,8 +133,10 @@ class SunAngleTable {
   int mu_s_texels() const { return mu_s_texels_; }
   int r_texels() const { return r_texels_; }
   const std::vector<float>& texels() const { return texels_; }
+  int quantities() const { return quantities_; }
+  bool has_shape() const { return quantities_ == kTransferQuantities; }
 
-  // Bilinear lookup (in log space), clamped to the table's edges.
+  // Bilinear lookup (in log space) of the first quantity, clamped to the table's edges.
   Rgb lookup(double r, double mu_s) const;
   // The same in two steps, for many lookups at one radius (the nodes of a bake's rays).
   struct RadiusWeights {
@@ -122,14 +144,20 @@ class SunAngleTable {
     float w = 0.0f;
   };
   RadiusWeights radius_weights(double r) const;
-  Rgb lookup(const RadiusWeights& at_radius, double mu_s) const;
+  // With `shape`, also the light's shape there (all zero, isotropic, unless has_shape()): each
+  // texel's ratios to its Psi, blended linearly (ratios are smooth where the light itself falls
+  // by decades).
+  Rgb lookup(const RadiusWeights& at_radius, double mu_s, LightShape* shape = nullptr) const;
 
  private:
   SunAngleTableKind kind_ = SunAngleTableKind::sky_irradiance;
   double bottom_radius_ = 0.0, top_radius_ = 0.0, mu_s_min_ = -1.0;
-  int mu_s_texels_ = 0, r_texels_ = 0;
+  int mu_s_texels_ = 0, r_texels_ = 0, quantities_ = 1;
   std::vector<float> texels_;
-  std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
+  // Per texel, what a lookup blends: the first quantity's log (floored at 1e-12 of its
+  // channel's maximum), padded to 4 floats, then with a shape its LightShape, padded to 16.
+  std::vector<float> blend_texels_;
+  int blend_stride_ = 4;
 };
 
 // What a bake modelled and what it cost, for the manifest.
