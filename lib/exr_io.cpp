@@ -699,7 +699,9 @@ std::vector<std::string> check_sun_angle_channels(const LutFileInfo& info, SunAn
   for (const std::string& c : rgb_channels(kind_name))
     if (!left.erase(c)) missing.push_back(c);
   if (!missing.empty()) fail(path, "missing channel " + join(missing));
-  if (kind == SunAngleTableKind::multiple_transfer && !left.empty()) {
+  const bool shape_channels =
+      std::any_of(left.begin(), left.end(), [](const std::string& c) { return c.rfind("transfer_", 0) == 0; });
+  if (kind == SunAngleTableKind::multiple_transfer && shape_channels) {
     for (const std::string& c : quantity_channels(sun_angle_quantities(kind, true)))
       if (c.rfind(kind_name + ".", 0) != 0 && !left.erase(c)) missing.push_back(c);
     if (!missing.empty()) fail(path, "holds part of the light's shape: missing channel " + join(missing));

@@ -103,7 +103,7 @@ namespace {
 
 // In-scattered light (unit solar irradiance) over [0, d] of a ray by direct integration of its
 // sources: single scattering exactly (lit pieces only), multiple scattering from the transfer
-// table (sigma_s Psi_ms), or none.
+// table (detail::transfer_source), or none.
 Rgb integrate_single(const LutSet& luts, double r, double mu, double mu_s, double nu, double d, bool hits) {
   return detail::with_phase_functions(luts.params(), detail::phase_free_single_scattering(luts, r, mu, mu_s, nu, d, hits), nu);
 }

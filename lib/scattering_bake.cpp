@@ -129,6 +129,7 @@ double table_nu(const ScatteringSizes& sizes, double mu, double mu_s, int nu_i) 
 struct CachedNode {
   double t, weight, r_t;
   Rgb scattering, to_start;
+  Columns densities;
 };
 void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hits, std::vector<CachedNode>& out) {
   const AtmosphereParams& p = base.params();
@@ -140,9 +141,9 @@ void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hit
   const Columns start = od.ray_start_column(r, mu, hits);
   for (const RayNode& n : nodes) {
     const double r_t = radius_at(r, mu, n.t);
-    out.push_back({n.t, n.weight, r_t,
-                   scattering_coefficient(p, densities_at_altitude(p, r_t - p.bottom_radius)),
-                   base.transmittance_of(od.column_along_from(start, r, mu, n.t, hits))});
+    const Columns densities = densities_at_altitude(p, r_t - p.bottom_radius);
+    out.push_back({n.t, n.weight, r_t, scattering_coefficient(p, densities),
+                   base.transmittance_of(od.column_along_from(start, r, mu, n.t, hits)), densities});
   }
 }
 
@@ -409,9 +410,9 @@ PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, doubl
 namespace {
 // transfer_source's parts that depend on the point only (taken once per node of a bake's ray).
 struct TransferPoint {
-  Rgb sigma[2];          // Rayleigh's and Mie's scattering coefficients there (0 where unmodelled)
-  float chi1[2], chi2[2];  // 3 chi_1 and 15/2 chi_2 of each
-  float v_z, v_horizontal;  // the view's cosine to the zenith there, and its sine
+  Rgb sigma[2];                 // Rayleigh's and Mie's scattering coefficients there (0 where unmodelled)
+  float gain1[2], gain2[2];     // 3 chi_1 and 15/2 chi_2 of each: the factors of the l = 1 and 2 terms
+  float v_z, v_sin;             // the view's cosine to the zenith there, and its sine
 };
 TransferPoint transfer_point(const LutSet& luts, const Columns& densities, double mu_v) {
   const AtmosphereParams& p = luts.params();
@@ -420,12 +421,12 @@ TransferPoint transfer_point(const LutSet& luts, const Columns& densities, doubl
   for (int i = 0; i < 2; ++i) {
     const std::optional<Component>& c = i == 0 ? p.rayleigh : p.mie;
     t.sigma[i] = c ? c->scattering * densities[ids[i]] : Rgb(0.0);
-    t.chi1[i] = float(3.0 * luts.phase_moments(ids[i]).chi1);
-    t.chi2[i] = float(7.5 * luts.phase_moments(ids[i]).chi2);
+    t.gain1[i] = float(3.0 * luts.phase_moments(ids[i]).chi1);
+    t.gain2[i] = float(7.5 * luts.phase_moments(ids[i]).chi2);
   }
   const double v_z = clamp_cosine(mu_v);
   t.v_z = float(v_z);
-  t.v_horizontal = float(std::sqrt(std::max(1.0 - v_z * v_z, 0.0)));
+  t.v_sin = float(std::sqrt(std::max(1.0 - v_z * v_z, 0.0)));
   return t;
 }
 Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu) {
@@ -433,18 +434,18 @@ Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape*
   // The view in the point's frame: z up, h horizontal towards the sun (any horizontal where the
   // sun is at the zenith or nadir: the light is symmetric about z there), y the rest.
   // In float, like the table's texels.
-  const float v_z = t.v_z, limit = t.v_horizontal;
+  const float v_z = t.v_z, v_sin = t.v_sin;
   const float sun_horizontal2 = float(1.0 - mu_s * mu_s);
   float v_h = 0.0f;
-  if (sun_horizontal2 > 1e-12f) v_h = std::clamp(float(nu - v_z * mu_s) / std::sqrt(sun_horizontal2), -limit, limit);
-  const float v_y2 = std::max(limit * limit - v_h * v_h, 0.0f);
+  if (sun_horizontal2 > 1e-12f) v_h = std::clamp(float(nu - v_z * mu_s) / std::sqrt(sun_horizontal2), -v_sin, v_sin);
+  const float v_y2 = std::max(v_sin * v_sin - v_h * v_h, 0.0f);
   const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
-  const float* m = shape->v;
+  const float* s = shape->v;  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each
   Rgb out(0.0);
   for (int ch = 0; ch < 3; ++ch) {
-    const float t_vv = m[6 + ch] * zz + m[9 + ch] * hh + m[12 + ch] * zh;  // v.T.v, T traceless
-    const float m_v = m[ch] * v_z + m[3 + ch] * v_h;
-    const float f_r = 1.0f + t.chi1[0] * m_v + t.chi2[0] * t_vv, f_m = 1.0f + t.chi1[1] * m_v + t.chi2[1] * t_vv;
+    const float t_vv = s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh;  // v.T.v, T traceless
+    const float m_v = s[ch] * v_z + s[3 + ch] * v_h;
+    const float f_r = 1.0f + t.gain1[0] * m_v + t.gain2[0] * t_vv, f_m = 1.0f + t.gain1[1] * m_v + t.gain2[1] * t_vv;
     out[ch] = psi[ch] * (t.sigma[0][ch] * std::max(f_r, 0.0f) + t.sigma[1][ch] * std::max(f_m, 0.0f));
   }
   return out;
@@ -460,14 +461,13 @@ Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfe
                                 double nu, double d, bool ray_hits_ground) {
   thread_local std::vector<CachedNode> cached;
   cache_ray_nodes(base, r, mu, d, ray_hits_ground, cached);
-  const AtmosphereParams& p = base.params();
   Rgb ms(0.0);
   for (const CachedNode& n : cached) {
     const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
     LightShape shape;
     const Rgb psi = transfer.lookup(transfer.radius_weights(n.r_t), mu_s_n, &shape);
-    const Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr,
-                                  densities_at_altitude(p, n.r_t - p.bottom_radius), mu_at(r, mu, n.t, n.r_t), mu_s_n, nu);
+    const Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr, n.densities,
+                                  mu_at(r, mu, n.t, n.r_t), mu_s_n, nu);
     ms += j * n.to_start * n.weight;
   }
   return ms;
@@ -475,8 +475,9 @@ Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfe
 
 namespace {
 // A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
-// Psi times its ratio in the sums over the orders computed.
+// Psi times its ratio in the sums over the orders computed (isotropic where they are 0).
 std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped) {
+  constexpr double kIsotropic[kTransferQuantities] = {1.0, 0.5, 0.5, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
   const size_t count = psi.size() / 3;
   std::vector<float> texels(count * kTransferQuantities * 3);
   for (size_t i = 0; i < count; ++i)
@@ -485,7 +486,7 @@ std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vect
       float* out = &texels[i * kTransferQuantities * 3];
       out[c] = static_cast<float>(psi[i * 3 + c]);
       for (int q = 1; q < kTransferQuantities; ++q)
-        out[q * 3 + c] = sums[c] > 0.0 ? static_cast<float>(psi[i * 3 + c] * (sums[q * 3 + c] / sums[c])) : 0.0f;
+        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sums[c] > 0.0 ? sums[q * 3 + c] / sums[c] : kIsotropic[q]));
     }
   return texels;
 }
@@ -494,8 +495,8 @@ std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vect
 // with components w_z (up) and w_h (towards the sun) to a texel's kTransferQuantities sums, in
 // SunAngleTable's order: Psi, then the five weighted means of LightShape's definition.
 void add_shaped_light(double* sums, const Rgb& l, double w_z, double w_h) {
-  const double weight[kTransferQuantities] = {1.0, 0.5 * (1.0 + w_z), 0.5 * (1.0 + w_h), w_z * w_z, w_h * w_h,
-                                              0.5 * (w_z + w_h) * (w_z + w_h)};
+  double weight[kTransferQuantities];
+  transfer_weights(w_z, w_h, weight);
   for (int q = 0; q < kTransferQuantities; ++q)
     for (int c = 0; c < 3; ++c) sums[q * 3 + c] += std::max(l[c], 0.0) * weight[q];
 }
@@ -541,9 +542,8 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
       // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the light of the orders is smooth.
       sphere_directions(r, R_g, 6, 8, false, true, dirs);
       // The single-scattered light arrives with its true phase functions (Hillaire 2020, eq. 6,
-      // takes them isotropic: earth's p95 was 13.6 % against 10.9 %), each normalised over these
-      // 96 directions so that the sphere mean keeps the light's energy though the Mie peak falls
-      // between directions.
+      // takes them isotropic), each normalised over these 96 directions (48 made, mirrored) so
+      // that the sphere mean keeps the light's energy though the Mie peak falls between them.
       double norm_r = 0.0, norm_m = 0.0;
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
@@ -744,12 +744,12 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     }
     for (size_t k = 0; k < ms_nodes.size(); ++k) {
       const MsNode& n = ms_nodes[k];
-      const bool shaped = multiple.transfer->has_shape();
+      const bool with_shape = multiple.transfer->has_shape();
+      LightShape shape;
       for (int j = 0; j < texel_count; ++j) {
         const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
-        LightShape shape;
-        const Rgb psi = multiple.transfer->lookup(n.at_r, mu_s_t, shaped ? &shape : nullptr);
-        ms[j] += n.weight * transfer_source_at(n.point, psi, shaped ? &shape : nullptr, mu_s_t, nu_of[j]);
+        const Rgb psi = multiple.transfer->lookup(n.at_r, mu_s_t, with_shape ? &shape : nullptr);
+        ms[j] += n.weight * transfer_source_at(n.point, psi, with_shape ? &shape : nullptr, mu_s_t, nu_of[j]);
       }
     }
     for (int j = 0; j < texel_count; ++j) {

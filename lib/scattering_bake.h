@@ -22,20 +22,22 @@ Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& 
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
                                              bool ray_hits_ground, bool share_at_kinks = false);
 
-// Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s), the isotropic light of orders >= 2
-// per unit scattering coefficient, over the whole shell and every sun: L_2 as Hillaire's (isotropic
-// phase, the ground's first reflection), the orders after it each gathered from the last across
-// the table (with the ground's reflection of each) instead of Hillaire's L_2 / (1 - f_ms).
+// Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s): the sphere mean of the light that
+// makes orders >= 2 (per unit scattering coefficient), over the whole shell and every sun, with
+// the light's shape (LightShape): order 1's light with its true phase functions and the ground's
+// first reflection, the orders after it each gathered from the last across the table (scattered
+// isotropically there, with the ground's reflection of each) instead of Hillaire's
+// L_2 / (1 - f_ms).
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options);
 
-// Multiple scattering over [0, d] of a ray from the transfer table: the integral of
-// T sigma_s Psi_ms(r_t, mu_s_t), unit solar irradiance.
+// Multiple scattering over [0, d] of a ray from the transfer table: the integral of T times
+// transfer_source, unit solar irradiance.
 Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
                                 double nu, double d, bool ray_hits_ground);
 
 // Where the multiple-scattering quantity of a 4D bake comes from.
 struct MultipleSource {
-  const SunAngleTable* transfer = nullptr;  // fast: integrate sigma_s Psi_ms along the ray
+  const SunAngleTable* transfer = nullptr;  // fast: integrate transfer_source along the ray
   const ScatteringLut* table = nullptr;     // exact: resample this table's `multiple`
 };
 

@@ -182,6 +182,21 @@ SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {
   return {wy.i0, wy.i1, static_cast<float>(wy.w)};
 }
 
+namespace {
+// The first N four-float vectors of each of 4 texels (`stride` floats apart), blended.
+template <int N>
+void blend_vectors(const float* texels, const size_t (&corner)[4], int stride, const float (&w)[4], detail::Float4* acc) {
+  for (int j = 0; j < 4; ++j) {
+    const float* t = texels + corner[j] * stride;
+    for (int v = 0; v < N; ++v) {
+      detail::Float4 a;
+      std::memcpy(&a, t + 4 * v, sizeof a);
+      acc[v] += w[j] * a;
+    }
+  }
+}
+}  // namespace
+
 Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shape) const {
   const AxisWeight wx = axis_weight(sun_angle_mu_s_index(mu_s_min_, mu_s, mu_s_texels_), 0, mu_s_texels_ - 1);
   const float fx = static_cast<float>(wx.w);
@@ -189,19 +204,13 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shap
   const size_t corner[4] = {size_t(wy.i0) * mu_s_texels_ + wx.i0, size_t(wy.i0) * mu_s_texels_ + wx.i1,
                             size_t(wy.i1) * mu_s_texels_ + wx.i0, size_t(wy.i1) * mu_s_texels_ + wx.i1};
   // Psi's logs (4 floats, the last unused), then with the shape its 15 ratios (and one unused).
-  const int vectors = shape && has_shape() ? 5 : 1;
   detail::Float4 acc[5] = {};
-  for (int j = 0; j < 4; ++j) {
-    const float* t = &blend_texels_[corner[j] * blend_stride_];
-    for (int v = 0; v < vectors; ++v) {
-      detail::Float4 a;
-      std::memcpy(&a, t + 4 * v, sizeof a);
-      acc[v] += w[j] * a;
-    }
-  }
-  if (shape) {
-    *shape = LightShape{};
-    for (int i = 0; i < 15 && vectors == 5; ++i) shape->v[i] = acc[1 + i / 4][i % 4];
+  if (shape && has_shape()) {
+    blend_vectors<5>(blend_texels_.data(), corner, blend_stride_, w, acc);
+    std::memcpy(shape->v, &acc[1], sizeof shape->v);  // acc[1..4] are contiguous: 16 floats, 15 used
+  } else {
+    blend_vectors<1>(blend_texels_.data(), corner, blend_stride_, w, acc);
+    if (shape) *shape = LightShape{};
   }
   const detail::Float4 e = detail::exp4(acc[0]);
   return Rgb(e[0], e[1], e[2]);
@@ -245,7 +254,11 @@ SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, doubl
       const float* q = &texels_[i * 3 * quantities_ + c];
       const double psi = q[0];
       if (!(psi > 0.0)) continue;
-      const double up = q[3] / psi, sunward = q[6] / psi, zz = q[9] / psi, hh = q[12] / psi, zh = q[15] / psi;
+      // Each weight is in [0, 1] and w_z^2 + w_h^2 <= 1, so are the ratios of any light; clamped
+      // there, so that half floats rounding a dim texel's values apart, or a hand-made file,
+      // cannot make a shape no light has.
+      const auto ratio = [&](int k) { return std::clamp(double(q[3 * k]) / psi, 0.0, 1.0); };
+      const double up = ratio(1), sunward = ratio(2), zz = ratio(3), hh = std::min(ratio(4), 1.0 - zz), zh = ratio(5);
       float* out = &blend_texels_[i * blend_stride_ + 4];
       out[0 * 3 + c] = float(2.0 * up - 1.0);
       out[1 * 3 + c] = float(2.0 * sunward - 1.0);

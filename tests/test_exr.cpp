@@ -12,6 +12,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <string>
@@ -1612,6 +1613,37 @@ TEST_F(InScatterExrTest, MultipleMieQuantityRoundTrips) {
   ASSERT_EQ(s["channels"].size(), 12u);
   EXPECT_EQ(s["channels"][9]["name"], "multiple_mie.R");
   EXPECT_NE(std::string(s["channels"][9]["meaning"]).find("without its kernel"), std::string::npos);
+}
+
+// A real fast bake, float32 and float16, saved and loaded: the loaded set evaluates exactly as
+// the baked one, whole rays, aerial-perspective segments (which read the transfer table's
+// shape) and twilight, and the transfer table holds the light's shape with light that rises
+// towards the sun at sunset (its first moment points sunward there).
+TEST_F(ExrTest, FastBakeEvaluatesTheSameLoaded) {
+  for (StorageFormat format : {StorageFormat::float32, StorageFormat::float16}) {
+    AtmosphereParams p = inscatter_params(format);
+    p.scene.multiple_scattering = MultipleScattering::fast;
+    const LutSet baked = bake(p);
+    ASSERT_TRUE(baked.multiple_transfer() && baked.multiple_transfer()->has_shape());
+    const SunAngleTable& t = *baked.multiple_transfer();
+    LightShape shape;
+    t.lookup(t.radius_weights(p.bottom_radius + 1000.0), 0.02, &shape);
+    for (int c = 0; c < 3; ++c) EXPECT_GT(shape.v[3 + c], 0.05f) << c;  // m_h
+    const fs::path d = dir_ / (std::string("fast_") + format_name_for_test(format));
+    write_lut_set(baked, d.string());
+    const LutSet loaded = load_lut_set(d.string(), p);
+    for (double zenith_deg : {10.0, 60.0, 89.0, 91.0, 120.0})
+      for (double sun_deg : {30.0, 85.0, 95.0})
+        for (double distance : {-1.0, 2e3, 5e4}) {
+          const ViewRay ray = view_ray_from_angles(p.bottom_radius, 200.0, zenith_deg * std::numbers::pi / 180.0,
+                                                   sun_deg * std::numbers::pi / 180.0, 0.7, distance);
+          const RadianceTransmittance a = baked.sky(ray), b = loaded.sky(ray);
+          for (int c = 0; c < 3; ++c) {
+            EXPECT_EQ(a.radiance[c], b.radiance[c]) << zenith_deg << " " << sun_deg << " " << distance;
+            EXPECT_EQ(a.transmittance[c], b.transmittance[c]);
+          }
+        }
+  }
 }
 
 }  // namespace

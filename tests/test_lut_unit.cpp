@@ -216,7 +216,8 @@ TEST(TransferSource, ExactWhereThePhaseOrTheLightStopsAtL2) {
     double means[6] = {};
     over_sphere([&](double w_z, double w_h, double w_y, double w) {
       const double l = field(w_z, w_h, w_y) * w / (4.0 * std::numbers::pi);
-      const double weights[6] = {1.0, 0.5 * (1.0 + w_z), 0.5 * (1.0 + w_h), w_z * w_z, w_h * w_h, 0.5 * (w_z + w_h) * (w_z + w_h)};
+      double weights[kTransferQuantities];
+      transfer_weights(w_z, w_h, weights);
       for (int q = 0; q < 6; ++q) means[q] += l * weights[q];
     });
     std::vector<float> texels;

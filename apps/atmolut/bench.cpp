@@ -101,7 +101,7 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
       name = l.record().multiple_scattering;
     }
     std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
-                  orders == 0 ? "isotropic" : std::to_string(orders).c_str(), median(total), median(od_s), median(ms_s),
+                  orders == 0 ? "transfer" : std::to_string(orders).c_str(), median(total), median(od_s), median(ms_s),
                   median(single_s), median(irr_s));
     report << line;
   }

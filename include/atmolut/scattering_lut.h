@@ -105,6 +105,15 @@ const char* table_kind_name(SunAngleTableKind kind);  // "irradiance", "multiple
 //   zh <L (w_z + w_h)^2 / 2>.
 // A table holding them has kTransferQuantities quantities: Psi, then these five.
 inline constexpr int kTransferQuantities = 6;
+// Each quantity's weight for light from a direction with components w_z and w_h (1 for Psi).
+inline void transfer_weights(double w_z, double w_h, double (&weights)[kTransferQuantities]) {
+  weights[0] = 1.0;
+  weights[1] = 0.5 * (1.0 + w_z);
+  weights[2] = 0.5 * (1.0 + w_h);
+  weights[3] = w_z * w_z;
+  weights[4] = w_h * w_h;
+  weights[5] = 0.5 * (w_z + w_h) * (w_z + w_h);
+}
 inline constexpr const char* kTransferMomentNames[5] = {"transfer_up", "transfer_sunward", "transfer_zz",
                                                         "transfer_hh", "transfer_zh"};
 // The shape relative to Psi, per channel c (index k * 3 + c): k = 0, 1 the first moment
@@ -116,7 +125,8 @@ struct LightShape {
 
 // RGB over (r, mu_s), width = mu_s texels, height = r texels (parametrization.h: rho-uniform in r
 // over the whole shell, affine in mu_s over [mu_s_min, 1], texel-centre rule), blended in log
-// space: twilight light falls by decades across a few texels.
+// space: twilight light falls by decades across a few texels. (The light's shape, when held, is
+// blended linearly as ratios to Psi.)
 class SunAngleTable {
  public:
   SunAngleTable() = default;
