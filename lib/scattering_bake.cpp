@@ -539,8 +539,11 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
       double r, mu_s;
       sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
       Gather& g = gather[size_t(ri) * mu_s_texels + mi];
-      // 6 + 6 zenith nodes split at the horizon, 8 azimuths: the light of the orders is smooth.
-      sphere_directions(r, R_g, 6, 8, false, true, dirs);
+      // 8 + 8 zenith nodes split at the horizon, 6 azimuths: the light of the orders is smooth
+      // in azimuth, less so in zenith (brightest at the horizon). At the same 48 directions made
+      // (mirrored) as 6 + 6 x 8, the isotropic atmosphere, where only the grids err, measures
+      // p95 3.8 % against 4.5 % and earth p95 5.0 % against 6.5 % (12 + 12 x 24: 5.3 %).
+      sphere_directions(r, R_g, 8, 6, false, true, dirs);
       // The single-scattered light arrives with its true phase functions (Hillaire 2020, eq. 6,
       // takes them isotropic), each normalised over these 96 directions (48 made, mirrored) so
       // that the sphere mean keeps the light's energy though the Mie peak falls between them.

@@ -132,36 +132,38 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 
 #ifdef ATMOLUT_LONG_TESTS
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.07, 0.21}, Bounds{"mars", 0.019, 0.025, 0.32, 0.75},
+                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.053, 0.235}, Bounds{"mars", 0.019, 0.025, 0.32, 0.75},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
 // earth exact p95 2.4e-2 max 4.7e-2 (4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 8.1e-2 max 0.203 (0.151 and
-// 0.559 with an isotropic last scattering and order 1's light taken isotropic too, 0.18 and 0.58
-// with Hillaire's geometric series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
+// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 6.3e-2 max 0.232 (8.1e-2 and
+// 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
+// scattering and order 1's light taken isotropic too, 0.18 and 0.58 with Hillaire's geometric
+// series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.309 max 0.725
+// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.310 max 0.733
 // (0.461 and 0.90 isotropic). The 2 % noise hides the targets (exact 1 % p95, 2 % max):
 // the long test's 0.3 % runs measure earth exact p95 0.96 %, max 1.65 % (met); mars p95 1.7 %,
-// max 2.2 % (not met); fast (target 5 % p95) earth p95 6.5 %, max 20 %, mars 30 % and 73 %: its
-// intermediate orders scatter isotropically, and its last sees the light to l = 2 only.
+// max 2.2 % (not met); fast (target 5 % p95) earth p95 5.0 %, max 23 % (5.3 % with finer
+// transfer directions), mars 31 % and 73 %: its intermediate orders scatter isotropically, and
+// its last sees the light to l = 2 only.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.085, 0.21}, Bounds{"mars", 0.031, 0.074, 0.32, 0.75}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.066, 0.24}, Bounds{"mars", 0.031, 0.074, 0.32, 0.75}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
 // With one isotropically scattering component (earth's Rayleigh coefficients and profile, no
 // ozone) the fast mode's isotropic model is exact: a point's light of orders >= 2 is a function
 // of (r, mu_s) alone and scatters the same way into every view. What is left is its numerics
-// (the 32 x 32 transfer table, 6 + 6 zenith x 8 azimuth directions, the 4D table), so this
+// (the 32 x 32 transfer table, 8 + 8 zenith x 6 azimuth directions, the 4D table), so this
 // bounds them without the phase-function approximation. The orders iterated across the table
-// measure (at 1 % Monte Carlo error, 36 views) p50 1.1 %, p95 4.0 %, max 5.7 %; Hillaire's
-// geometric series, which takes each point's neighbours as lit as the point itself, measured
-// p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36 views):
-// fast p95 4.5 %, max 6.0 %; exact max 3.9 %.
+// measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
+// max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
+// itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
+// views): fast p95 3.8 %, max 4.5 % (4.5 % and 6.0 % on 6 + 6 x 8 directions); exact max 3.6 %.
 TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   AtmosphereParams p = preset("earth");
   Component iso = *p.rayleigh;
@@ -176,8 +178,8 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   std::printf("isotropic: %zu views, Monte Carlo standard error <= %.3f\n", ref.views.size(), ref.worst_relative_error);
   std::printf("isotropic: fast p50 %.3e p95 %.3e max %.3e; exact p50 %.3e p95 %.3e max %.3e\n", f.p50, f.p95, f.max,
               e.p50, e.p95, e.max);
-  EXPECT_LE(f.p95, 0.05);
-  EXPECT_LE(f.max, 0.065);
+  EXPECT_LE(f.p95, 0.041);
+  EXPECT_LE(f.max, 0.048);
   EXPECT_LE(e.max, 0.042);
 }
 
