@@ -131,8 +131,10 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 }
 
 #ifdef ATMOLUT_LONG_TESTS
+// fast's bounds: its figures against the cached 0.4 % (earth) and 0.5 % (mars) runs, p95 4.99 %
+// and 31.2 %, max 22.6 % and 73.5 %, plus that noise.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.053, 0.235}, Bounds{"mars", 0.019, 0.025, 0.32, 0.75},
+                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.058, 0.24}, Bounds{"mars", 0.019, 0.025, 0.33, 0.76},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
