@@ -477,7 +477,6 @@ namespace {
 // A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
 // Psi times its ratio in the sums over the orders computed (isotropic where they are 0).
 std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped) {
-  constexpr double kIsotropic[kTransferQuantities] = {1.0, 0.5, 0.5, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
   const size_t count = psi.size() / 3;
   std::vector<float> texels(count * kTransferQuantities * 3);
   for (size_t i = 0; i < count; ++i)
@@ -486,7 +485,7 @@ std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vect
       float* out = &texels[i * kTransferQuantities * 3];
       out[c] = static_cast<float>(psi[i * 3 + c]);
       for (int q = 1; q < kTransferQuantities; ++q)
-        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sums[c] > 0.0 ? sums[q * 3 + c] / sums[c] : kIsotropic[q]));
+        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sums[c] > 0.0 ? sums[q * 3 + c] / sums[c] : kTransferIsotropicMeans[q]));
     }
   return texels;
 }
@@ -745,10 +744,10 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         sm[j] += t * w_m;
       }
     }
+    const bool with_shape = multiple.transfer && multiple.transfer->has_shape();
+    LightShape shape;
     for (size_t k = 0; k < ms_nodes.size(); ++k) {
       const MsNode& n = ms_nodes[k];
-      const bool with_shape = multiple.transfer->has_shape();
-      LightShape shape;
       for (int j = 0; j < texel_count; ++j) {
         const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
         const Rgb psi = multiple.transfer->lookup(n.at_r, mu_s_t, with_shape ? &shape : nullptr);

@@ -195,6 +195,26 @@ void over_sphere(F&& f) {  // Gauss-Legendre in w_z (400 nodes) times 720 azimut
 }
 }  // namespace
 
+// The five weights' sphere means for uniform light are kTransferIsotropicMeans, and a table of
+// them decodes to the isotropic shape: all zero, so the source is sigma Psi.
+TEST(TransferSource, UniformLightHasTheIsotropicShape) {
+  double means[kTransferQuantities] = {};
+  over_sphere([&](double w_z, double w_h, double, double w) {
+    double weights[kTransferQuantities];
+    transfer_weights(w_z, w_h, weights);
+    for (int q = 0; q < kTransferQuantities; ++q) means[q] += weights[q] * w / (4.0 * std::numbers::pi);
+  });
+  std::vector<float> texels;
+  for (int q = 0; q < kTransferQuantities; ++q) EXPECT_NEAR(means[q], kTransferIsotropicMeans[q], 1e-12) << q;
+  for (int t = 0; t < 4; ++t)
+    for (int q = 0; q < kTransferQuantities; ++q)
+      for (int ch = 0; ch < 3; ++ch) texels.push_back(float(2.0 * kTransferIsotropicMeans[q]));
+  const SunAngleTable table(SunAngleTableKind::multiple_transfer, 6360e3, 6420e3, -1.0, 2, 2, texels, kTransferQuantities);
+  LightShape shape;
+  EXPECT_NEAR(table.lookup(table.radius_weights(6380e3), 0.4, &shape).g, 2.0, 2e-6);
+  for (float v : shape.v) EXPECT_NEAR(v, 0.0f, 1e-7f);
+}
+
 // Rayleigh's phase function has harmonics up to l = 2 only, so its last scattering through the
 // light's shape is exact for any light; a Henyey-Greenstein component's is exact for light of
 // harmonics up to 2. Both against the direct integral of sigma P(v . w) L(w) over the sphere,

@@ -114,6 +114,8 @@ inline void transfer_weights(double w_z, double w_h, double (&weights)[kTransfer
   weights[4] = w_h * w_h;
   weights[5] = 0.5 * (w_z + w_h) * (w_z + w_h);
 }
+// Their sphere means for light the same from every direction (the isotropic shape, all zero).
+inline constexpr double kTransferIsotropicMeans[kTransferQuantities] = {1.0, 0.5, 0.5, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
 inline constexpr const char* kTransferMomentNames[5] = {"transfer_up", "transfer_sunward", "transfer_zz",
                                                         "transfer_hh", "transfer_zh"};
 // The shape relative to Psi, per channel c (index k * 3 + c): k = 0, 1 the first moment
