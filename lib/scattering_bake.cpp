@@ -429,25 +429,35 @@ TransferPoint transfer_point(const LutSet& luts, const Columns& densities, doubl
   t.v_sin = float(std::sqrt(std::max(1.0 - v_z * v_z, 0.0)));
   return t;
 }
-Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu) {
-  if (!shape) return (t.sigma[0] + t.sigma[1]) * psi;
-  // The view in the point's frame: z up, h horizontal towards the sun (any horizontal where the
-  // sun is at the zenith or nadir: the light is symmetric about z there), y the rest.
-  // In float, like the table's texels.
-  const float v_z = t.v_z, v_sin = t.v_sin;
+// The view's horizontal component towards the sun, v_h, and the square of the rest, v_y^2, in
+// the point's frame: z up, h horizontal towards the sun (any horizontal where the sun is at the
+// zenith or nadir: the light is symmetric about z there), y the rest. In float, like the table's
+// texels.
+void view_in_frame(float v_z, float v_sin, double mu_s, double nu, float& v_h, float& v_y2) {
   const float sun_horizontal2 = float(1.0 - mu_s * mu_s);
-  float v_h = 0.0f;
+  v_h = 0.0f;
   if (sun_horizontal2 > 1e-12f) v_h = std::clamp(float(nu - v_z * mu_s) / std::sqrt(sun_horizontal2), -v_sin, v_sin);
-  const float v_y2 = std::max(v_sin * v_sin - v_h * v_h, 0.0f);
+  v_y2 = std::max(v_sin * v_sin - v_h * v_h, 0.0f);
+}
+// Per channel, what Rayleigh (f[0]) and Mie (f[1]) scatter of light with `shape` towards the
+// view (v_z, v_h, v_y2), per unit Psi and scattering coefficient: max(1 + gain1 m.v + gain2 v.T.v, 0).
+void shape_factors(const float (&gain1)[2], const float (&gain2)[2], float v_z, float v_h, float v_y2,
+                   const LightShape& shape, float (&f)[2][3]) {
   const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
-  const float* s = shape->v;  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each
-  Rgb out(0.0);
+  const float* s = shape.v;  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each
   for (int ch = 0; ch < 3; ++ch) {
     const float t_vv = s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh;  // v.T.v, T traceless
     const float m_v = s[ch] * v_z + s[3 + ch] * v_h;
-    const float f_r = 1.0f + t.gain1[0] * m_v + t.gain2[0] * t_vv, f_m = 1.0f + t.gain1[1] * m_v + t.gain2[1] * t_vv;
-    out[ch] = psi[ch] * (t.sigma[0][ch] * std::max(f_r, 0.0f) + t.sigma[1][ch] * std::max(f_m, 0.0f));
+    for (int i = 0; i < 2; ++i) f[i][ch] = std::max(1.0f + gain1[i] * m_v + gain2[i] * t_vv, 0.0f);
   }
+}
+Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu) {
+  if (!shape) return (t.sigma[0] + t.sigma[1]) * psi;
+  float v_h, v_y2, f[2][3];
+  view_in_frame(t.v_z, t.v_sin, mu_s, nu, v_h, v_y2);
+  shape_factors(t.gain1, t.gain2, t.v_z, v_h, v_y2, *shape, f);
+  Rgb out(0.0);
+  for (int ch = 0; ch < 3; ++ch) out[ch] = psi[ch] * (t.sigma[0][ch] * f[0][ch] + t.sigma[1][ch] * f[1][ch]);
   return out;
 }
 }  // namespace
@@ -501,18 +511,34 @@ void add_shaped_light(double* sums, const Rgb& l, double w_z, double w_h) {
 }
 }  // namespace
 
+double transfer_mu_s_min(const AtmosphereParams& params) {
+  const double ratio = params.bottom_radius / params.top_radius;
+  const double dip = std::asin(std::sqrt(std::max(0.0, 1.0 - ratio * ratio)));  // the top's horizon below its horizontal
+  return 2.0 * dip >= 0.5 * kPi ? -1.0 : -std::sin(2.0 * dip);
+}
+
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options) {
   const AtmosphereParams& p = base.params();
-  const double R_g = p.bottom_radius, R_t = p.top_radius;
+  const double R_g = p.bottom_radius, R_t = p.top_radius, mu_s_min = transfer_mu_s_min(p);
   const size_t texel_count = size_t(mu_s_texels) * r_texels;
-  // What one texel x = (r, mu_s) gathers from the isotropic light Psi of the order before: the
-  // nodes y of its directions' rays, each weighted by (w_dir / 4 pi) sigma_s(y) T(x, y) w_y, and
-  // where a direction meets the ground, the light the ground reflects there (weighted by
-  // (w_dir / 4 pi) T(x, g) albedo / pi, times the ground's irradiance at the sun's mu_s there).
+  // What one texel x = (r, mu_s) gathers from the light of the order before: at the nodes y of
+  // its directions' rays, that light (Psi and its shape there) scattered towards x, weighted by
+  // (w_dir / 4 pi) sigma_c(y) T(x, y) w_y per component (ShapedNode), and where a direction
+  // meets the ground, the light the ground reflects there (Node: weighted by (w_dir / 4 pi)
+  // T(x, g) albedo / pi, times the ground's irradiance at the sun's mu_s there).
   struct Node {
     SunAngleTable::RadiusWeights at_r;
     float mu_s;
     float weight[3];
+  };
+  // A node y on a direction's ray, where the last order's light, with its shape, scatters
+  // towards x: Rayleigh's and Mie's weights (w_dir / 4 pi) sigma_c(y) T(x, y) w_y, and the
+  // direction back to x in y's frame (shape_factors' view).
+  struct ShapedNode {
+    SunAngleTable::RadiusWeights at_r;
+    float mu_s;
+    float weight[2][3];
+    float v_z, v_h, v_y2;
   };
   struct GatherDirection {
     float w_z, w_h;        // the direction's components up and towards the sun
@@ -521,22 +547,26 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
   };
   struct Gather {
     std::vector<GatherDirection> directions;
-    std::vector<Node> nodes;
-    std::vector<Node> ground;      // at_r unused: the ground's irradiance is one row
-    std::vector<Node> irradiance;  // r = R_g only: the same rays, weighted w_dir mu for the irradiance
+    std::vector<ShapedNode> nodes;
+    std::vector<Node> ground;            // at_r unused: the ground's irradiance is one row
+    std::vector<ShapedNode> irradiance;  // r = R_g only: the same rays, weighted w_dir mu for the irradiance
   };
   std::vector<Gather> gather(texel_count);
   std::vector<float> psi(texel_count * 3);  // order 2: L_2 with the ground's first reflection
+  // The irradiance on the ground of the light that Psi of the last order averages, by mu_s, as
+  // a table of two equal rows: the last order's light reflected is the next order's (order 2's:
+  // of the single-scattered sky; the sun's own is in order 2 already).
+  std::vector<float> ground(size_t(mu_s_texels) * 2 * 3, 0.0f);
   // Psi and the light's shape, summed over the orders (kTransferQuantities RGB sums a texel).
   std::vector<double> shaped(texel_count * kTransferQuantities * 3, 0.0);
-  const SunAngleTable layout(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels,
+  const SunAngleTable layout(SunAngleTableKind::multiple_transfer, R_g, R_t, mu_s_min, mu_s_texels, r_texels,
                              std::vector<float>(texel_count * 3, 1.0f));
   parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
     std::vector<Direction> dirs;
     std::vector<CachedNode> cached;
     for (int mi = 0; mi < mu_s_texels; ++mi) {
       double r, mu_s;
-      sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
+      sun_angle_r_mu_s_from_index(R_g, R_t, mu_s_min, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
       Gather& g = gather[size_t(ri) * mu_s_texels + mi];
       // 8 + 8 zenith nodes split at the horizon, 6 azimuths: the light of the orders is smooth
       // in azimuth, less so in zenith (brightest at the horizon). At the same 48 directions made
@@ -570,24 +600,37 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         }
         const int ground_entry = dir.hits_ground ? int(g.ground.size()) - 1 : -1;
         l2 += lf * w;
+        if (ri == 0 && !dir.hits_ground)
+          for (int c = 0; c < 3; ++c) {
+            const float e = float(lf[c] * dir.weight * dir.mu);
+            ground[size_t(mi) * 3 + c] += e;
+            ground[(size_t(mu_s_texels) + mi) * 3 + c] += e;
+          }
         const double w_h = dir.sin_theta * dir.cos_phi;
         add_shaped_light(&shaped[(size_t(ri) * mu_s_texels + mi) * kTransferQuantities * 3], lf * w, dir.mu, w_h);
         cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
         for (const CachedNode& n : cached) {
-          const Rgb wn = n.scattering * n.to_start * (n.weight * w);
-          const float mu_s_n = float(mu_s_at(r, mu_s, nu, n.t, n.r_t));
-          g.nodes.push_back({layout.radius_weights(n.r_t), mu_s_n, {float(wn.r), float(wn.g), float(wn.b)}});
-          if (ri == 0 && !dir.hits_ground) {
-            const Rgb we = wn * (4.0 * kPi * dir.mu);
-            g.irradiance.push_back({g.nodes.back().at_r, mu_s_n, {float(we.r), float(we.g), float(we.b)}});
+          const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
+          const TransferPoint at = transfer_point(base, n.densities, mu_at(r, dir.mu, n.t, n.r_t));
+          ShapedNode sn{layout.radius_weights(n.r_t), float(mu_s_n), {}, at.v_z, 0.0f, 0.0f};
+          view_in_frame(at.v_z, at.v_sin, mu_s_n, nu, sn.v_h, sn.v_y2);
+          ShapedNode se = sn;
+          for (int i = 0; i < 2; ++i) {
+            const Rgb wn = at.sigma[i] * n.to_start * (n.weight * w), we = wn * (4.0 * kPi * dir.mu);
+            for (int c = 0; c < 3; ++c) {
+              sn.weight[i][c] = float(wn[c]);
+              se.weight[i][c] = float(we[c]);
+            }
           }
+          g.nodes.push_back(sn);
+          if (ri == 0 && !dir.hits_ground) g.irradiance.push_back(se);
         }
         g.directions.push_back({float(dir.mu), float(w_h), uint32_t(g.nodes.size()), ground_entry});
       }
       for (int c = 0; c < 3; ++c) psi[(size_t(ri) * mu_s_texels + mi) * 3 + c] = static_cast<float>(l2[c]);
     }
   });
-  // The orders in the isotropic approximation, each gathered from the last over the whole
+  // The orders after order 2, each gathered from the last over the whole
   // shell, so that a point in the planet's shadow takes its light from the lit air towards the
   // sun. (Hillaire 2020 sums them as L_2 (1 + f + f^2 + ...) with f the transfer of x itself, as
   // if x's neighbours were lit as x is.) Until an order adds less than 0.1 % of any texel's sum
@@ -598,21 +641,47 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
   constexpr double kOrderTolerance = 1e-3;
   std::vector<double> total(psi.begin(), psi.end());
   std::vector<float> next(texel_count * 3), previous;
-  auto gathered = [](const std::vector<Node>& nodes, auto&& light) {
-    Rgb sum(0.0);
-    for (const Node& n : nodes) sum += Rgb(n.weight[0], n.weight[1], n.weight[2]) * light(n);
-    return sum;
-  };
+  // The last order's shape (its kTransferQuantities sums a texel): order 2's is all `shaped` holds so far.
+  std::vector<double> last_shaped = shaped, next_shaped(shaped.size());
+  float gain1[2], gain2[2];
+  {
+    const TransferPoint any = transfer_point(base, Columns{}, 1.0);
+    std::copy(any.gain1, any.gain1 + 2, gain1);
+    std::copy(any.gain2, any.gain2 + 2, gain2);
+  }
   for (int order = 3; order <= kMaxOrder; ++order) {
-    const SunAngleTable last(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels, psi);
-    auto from_last = [&](const Node& n) { return last.lookup(n.at_r, n.mu_s); };
-    // The ground's irradiance from the last order's light, as a table of two equal rows.
-    std::vector<float> ground(size_t(mu_s_texels) * 2 * 3);
+    // Each order scatters the last through its shape, as the fast mode's last scattering does
+    // (transfer_source; Hillaire 2020 scatters orders 3 on isotropically). Against the orders of
+    // scattering, earth's light of orders >= 2 seen along the ground's horizon went from 1.5 %
+    // to 0.7 % low in blue (with the ground fix below); the 72 views' p95 against the CI Monte
+    // Carlo from 6.0 % to 5.2 %, p50 0.82 % to 0.76 %. Where the l <= 2 sum of a peaked phase
+    // function goes negative, shape_factors clamps it at 0, which adds a little light each order.
+    const SunAngleTable last(SunAngleTableKind::multiple_transfer, R_g, R_t, mu_s_min, mu_s_texels, r_texels,
+                             shaped_texels(std::vector<double>(psi.begin(), psi.end()), last_shaped), kTransferQuantities);
+    auto from_last = [&](const ShapedNode& n) {
+      LightShape shape;
+      const Rgb l = last.lookup(n.at_r, n.mu_s, &shape);
+      float f[2][3];
+      shape_factors(gain1, gain2, n.v_z, n.v_h, n.v_y2, shape, f);
+      Rgb out(0.0);
+      for (int c = 0; c < 3; ++c) out[c] = l[c] * (n.weight[0][c] * f[0][c] + n.weight[1][c] * f[1][c]);
+      return out;
+    };
+    auto gathered = [&](const std::vector<ShapedNode>& nodes) {
+      Rgb sum(0.0);
+      for (const ShapedNode& n : nodes) sum += from_last(n);
+      return sum;
+    };
+    std::fill(next_shaped.begin(), next_shaped.end(), 0.0);
+    const SunAngleTable ground_table(SunAngleTableKind::sky_irradiance, R_g, R_t, mu_s_min, mu_s_texels, 2, ground);
+    // This order's light on the ground, which the next order reflects. (Reflecting it in this
+    // order, as before, left the single-scattered sky's reflection out of every order: earth's
+    // light of orders >= 2 at the ground came out 3.6 % (zenith) to 5.6 % (horizon) low in
+    // blue against the orders of scattering.)
     for (int mi = 0; mi < mu_s_texels; ++mi) {
-      const Rgb e = gathered(gather[mi].irradiance, from_last);
+      const Rgb e = gathered(gather[mi].irradiance);
       for (int c = 0; c < 3; ++c) ground[size_t(mi) * 3 + c] = ground[(size_t(mu_s_texels) + mi) * 3 + c] = float(std::max(e[c], 0.0));
     }
-    const SunAngleTable ground_table(SunAngleTableKind::sky_irradiance, R_g, R_t, -1.0, mu_s_texels, 2, ground);
     const SunAngleTable::RadiusWeights at_ground = ground_table.radius_weights(R_g);
     double floor[3] = {0.0, 0.0, 0.0};
     for (size_t i = 0; i < texel_count; ++i)
@@ -626,8 +695,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         uint32_t begin = 0;
         for (const GatherDirection& dir : g.directions) {
           Rgb l(0.0);
-          for (uint32_t k = begin; k < dir.nodes_end; ++k)
-            l += Rgb(g.nodes[k].weight[0], g.nodes[k].weight[1], g.nodes[k].weight[2]) * from_last(g.nodes[k]);
+          for (uint32_t k = begin; k < dir.nodes_end; ++k) l += from_last(g.nodes[k]);
           begin = dir.nodes_end;
           if (dir.ground >= 0) {
             const Node& n = g.ground[dir.ground];
@@ -635,6 +703,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
           }
           v += l;
           add_shaped_light(&shaped[i * kTransferQuantities * 3], l, dir.w_z, dir.w_h);
+          add_shaped_light(&next_shaped[i * kTransferQuantities * 3], l, dir.w_z, dir.w_h);
         }
         for (int c = 0; c < 3; ++c) {
           next[i * 3 + c] = float(std::max(v[c], 0.0));
@@ -646,6 +715,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
     });
     previous.swap(psi);
     psi.swap(next);
+    last_shaped.swap(next_shaped);
     next.resize(texel_count * 3);
     if (*std::max_element(row_step.begin(), row_step.end()) < kOrderTolerance) break;
     if (order == kMaxOrder) {
@@ -658,7 +728,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         total[i] += psi[i] * geometric_tail_factor(sum_last[i % 3], sum_before[i % 3]);
     }
   }
-  return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, mu_s_texels, r_texels,
+  return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, mu_s_min, mu_s_texels, r_texels,
                        shaped_texels(total, shaped), kTransferQuantities);
 }
 
@@ -1119,7 +1189,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
         std::vector<Direction> dirs;
         for (int mi = 0; mi < transfer_mu_s; ++mi) {
           double r, mu_s;
-          sun_angle_r_mu_s_from_index(R_g, R_t, -1.0, {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
+          sun_angle_r_mu_s_from_index(R_g, R_t, transfer_mu_s_min(p), {double(mi), double(ri)}, transfer_mu_s, transfer_r, r, mu_s);
           sphere_directions(r, R_g, 8, kDensityAzimuths, false, true, dirs);
           Rgb mean(0.0);
           double* sums = &shaped[(size_t(ri) * transfer_mu_s + mi) * kTransferQuantities * 3];
@@ -1201,7 +1271,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   }
 
   if (transfer)
-    *transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, -1.0, transfer_mu_s, transfer_r,
+    *transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, transfer_mu_s_min(p), transfer_mu_s, transfer_r,
                               shaped_texels(std::vector<double>(psi.begin(), psi.end()), shaped), kTransferQuantities);
   // The returned table: single scattering per component and the sum of orders >= 2.
   const size_t nq_in = single.quantities().size();

@@ -22,12 +22,22 @@ Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& 
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
                                              bool ray_hits_ground, bool share_at_kinks = false);
 
+// The lowest sun of a transfer table: twice as far below the horizon as the sun that sets for the
+// top of the atmosphere (earth: 15.7 degrees, mu_s -0.27; mars -0.41; a shell as thick as the
+// seed's: -1). Past that dip all of the shell is in the planet's shadow, and the light of the
+// orders falls by decades within it (earth, at twice the dip: 1e-8 of its daytime value at the
+// ground, 2e-6 at the top); below it the light falls on (SunAngleTable::lookup). Over [-1, 1]
+// the 32 texels fell 3.7 degrees apart in twilight, where the light falls by a decade a degree:
+// against a 128-texel table, sky radiance on 6,072 views p99 13 %, max 21 %; over [-0.27, 1],
+// p99 5.7 %, max 10 %.
+double transfer_mu_s_min(const AtmosphereParams& params);
+
 // Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s): the sphere mean of the light that
-// makes orders >= 2 (per unit scattering coefficient), over the whole shell and every sun, with
-// the light's shape (LightShape): order 1's light with its true phase functions and the ground's
-// first reflection, the orders after it each gathered from the last across the table (scattered
-// isotropically there, with the ground's reflection of each) instead of Hillaire's
-// L_2 / (1 - f_ms).
+// makes orders >= 2 (per unit scattering coefficient), over the whole shell and suns down to
+// transfer_mu_s_min, with the light's shape (LightShape): order 1's light with its true phase
+// functions and the ground's first reflection, the orders after it each gathered from the last
+// across the table (scattered there through the last order's shape, as transfer_source does,
+// with the ground's reflection of the last order's light) instead of Hillaire's L_2 / (1 - f_ms).
 SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options);
 
 // Multiple scattering over [0, d] of a ray from the transfer table: the integral of T times

@@ -212,6 +212,19 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shap
     blend_vectors<1>(blend_texels_.data(), corner, blend_stride_, w, acc);
     if (shape) *shape = LightShape{};
   }
+  // Below a transfer table's lowest sun (twice the top's horizon dip, deep in the planet's
+  // shadow) the light keeps falling as it does between the first two texels, log-linearly,
+  // where the edge texel held would light a night sky at about 1e-6 of the day's.
+  if (kind_ == SunAngleTableKind::multiple_transfer && mu_s < mu_s_min_) {
+    const float below = static_cast<float>((mu_s - mu_s_min_) / (1.0 - mu_s_min_) * (mu_s_texels_ - 1));  // < 0, in texels
+    const float* t = blend_texels_.data();
+    const size_t s = size_t(blend_stride_), c00 = corner[0] * s, c01 = (corner[0] + 1) * s, c10 = corner[2] * s,
+                 c11 = (corner[2] + 1) * s;
+    for (int c = 0; c < 3; ++c) {
+      const float l0 = (1.0f - wy.w) * t[c00 + c] + wy.w * t[c10 + c], l1 = (1.0f - wy.w) * t[c01 + c] + wy.w * t[c11 + c];
+      acc[0][c] = l0 + below * std::max(l1 - l0, 0.0f);
+    }
+  }
   const detail::Float4 e = detail::exp4(acc[0]);
   return Rgb(e[0], e[1], e[2]);
 }

@@ -131,29 +131,31 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 }
 
 #ifdef ATMOLUT_LONG_TESTS
-// fast's bounds: its figures against the cached 0.4 % (earth) and 0.5 % (mars) runs, p95 4.99 %
-// and 31.2 %, max 22.6 % and 73.5 %, plus that noise.
+// fast's bounds: its figures against cached 0.5 % (earth) and 1 % (mars) runs, p95 4.5 % and
+// 29.1 %, max 18.6 % and 66.7 %, plus that noise.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.058, 0.24}, Bounds{"mars", 0.019, 0.025, 0.33, 0.76},
+                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.05, 0.2}, Bounds{"mars", 0.019, 0.025, 0.31, 0.7},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
 // earth exact p95 2.4e-2 max 4.7e-2 (4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 6.3e-2 max 0.232 (8.1e-2 and
+// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 5.05e-2 max 0.186 (6.3e-2
+// and 0.232 with isotropic intermediate orders, each order reflecting its own light on the
+// ground and the transfer's suns over [-1, 1]; 8.1e-2 and
 // 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
 // scattering and order 1's light taken isotropic too, 0.18 and 0.58 with Hillaire's geometric
 // series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.310 max 0.733
-// (0.461 and 0.90 isotropic). The 2 % noise hides the targets (exact 1 % p95, 2 % max):
-// the long test's 0.3 % runs measure earth exact p95 0.96 %, max 1.65 % (met); mars p95 1.7 %,
-// max 2.2 % (not met); fast (target 5 % p95) earth p95 5.0 %, max 23 % (5.3 % with finer
-// transfer directions), mars 31 % and 73 %: its intermediate orders scatter isotropically, and
-// its last sees the light to l = 2 only.
+// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.294 max 0.666
+// (0.310 and 0.733 before the three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
+// issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs measure earth exact p95 0.96-0.98 %,
+// max 1.65-1.9 % (met); mars p95 1.7 %, max 2.2 % (not met); fast (target 5 % p95) earth p95
+// 4.5 %, max 18.6 % (0.5 % Monte Carlo), mars 29 % and 67 % (1 %): its last scattering sees
+// the light to l = 2 only, too little for the forward peak of mars's dust and of twilight.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.066, 0.24}, Bounds{"mars", 0.031, 0.074, 0.32, 0.75}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.053, 0.195}, Bounds{"mars", 0.031, 0.074, 0.305, 0.69}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
@@ -165,8 +167,11 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
 // max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
 // itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
-// views): fast p95 3.8 %, max 4.5 % (4.5 % and 6.0 % on 6 + 6 x 8 directions); exact max 3.6 %.
-TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
+// views): fast p95 3.3 %, max 3.6 %, as exact (2.9 %, 3.6 %): the Monte Carlo's noise (3.8 % and
+// 4.5 % while each order reflected its own light on the ground, leaving the single-scattered
+// sky's reflection out, and the transfer's suns spanned [-1, 1]; 4.5 % and 6.0 % on 6 + 6 x 8
+// directions).
+static AtmosphereParams isotropic_earth() {
   AtmosphereParams p = preset("earth");
   Component iso = *p.rayleigh;
   iso.phase = PhaseKind::henyey_greenstein;
@@ -174,15 +179,42 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   p.mie = iso;
   p.rayleigh.reset();
   p.ozone.reset();
+  return p;
+}
+
+TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
+  const AtmosphereParams p = isotropic_earth();
   const Reference ref = monte_carlo(p, 2);
   const Quantiles f = errors_against(bake(with_mode(p, MultipleScattering::fast, 0)), ref);
   const Quantiles e = errors_against(bake(with_mode(p, MultipleScattering::exact, 0)), ref);
   std::printf("isotropic: %zu views, Monte Carlo standard error <= %.3f\n", ref.views.size(), ref.worst_relative_error);
   std::printf("isotropic: fast p50 %.3e p95 %.3e max %.3e; exact p50 %.3e p95 %.3e max %.3e\n", f.p50, f.p95, f.max,
               e.p50, e.p95, e.max);
-  EXPECT_LE(f.p95, 0.041);
-  EXPECT_LE(f.max, 0.048);
+  EXPECT_LE(f.p95, 0.034);
+  EXPECT_LE(f.max, 0.038);
   EXPECT_LE(e.max, 0.042);
+}
+
+// The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
+// Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
+// this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
+// 1.8e-3, p95 1.9e-2 (max 7.1e-2, deep twilight); 4.2e-2 and 0.158 when each order reflected its
+// own light on the ground, which left the single-scattered sky's reflection out.
+TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
+  AtmosphereParams p = isotropic_earth();
+  p.ground_albedo = Rgb(0.8);
+  std::vector<RadianceTransmittance> fast, exact;
+  const LutSet f = bake(with_mode(p, MultipleScattering::fast, 0)), e = bake(with_mode(p, MultipleScattering::exact, 0));
+  for (const ViewAngles& view : multiple_scattering_test_views(p)) {
+    fast.push_back(f.sky(view.ray(p)));
+    exact.push_back(e.sky(view.ray(p)));
+  }
+  std::vector<double> err = compare_radiance(fast, exact).per_row;
+  std::sort(err.begin(), err.end());
+  const double p50 = err[err.size() / 2], p95 = err[size_t(0.95 * double(err.size()))];
+  std::printf("bright ground: fast against exact p50 %.3e p95 %.3e max %.3e\n", p50, p95, err.back());
+  EXPECT_LE(p50, 0.003);
+  EXPECT_LE(p95, 0.02);
 }
 
 // The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in

@@ -148,7 +148,9 @@ class SunAngleTable {
   int quantities() const { return quantities_; }
   bool has_shape() const { return quantities_ == kTransferQuantities; }
 
-  // Bilinear lookup (in log space) of the first quantity, clamped to the table's edges.
+  // Bilinear lookup (in log space) of the first quantity, clamped to the table's edges; but below
+  // a multiple_transfer table's lowest sun the light falls on log-linearly at the slope of its
+  // first two texels (never rising), as it does deeper into the planet's shadow.
   Rgb lookup(double r, double mu_s) const;
   // The same in two steps, for many lookups at one radius (the nodes of a bake's rays).
   struct RadiusWeights {
@@ -175,7 +177,7 @@ class SunAngleTable {
 // What a bake modelled and what it cost, for the manifest.
 struct BakeRecord {
   std::string multiple_scattering = "none";  // "none" | "fast" | "exact"
-  int orders = 1;                             // scattering orders in the tables (fast, isotropic transfer: 0)
+  int orders = 1;                             // scattering orders in the tables (fast, iterated transfer: 0)
   double optical_depth_seconds = 0.0, single_seconds = 0.0, multiple_seconds = 0.0, irradiance_seconds = 0.0;
 };
 
