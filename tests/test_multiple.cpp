@@ -217,6 +217,29 @@ TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   EXPECT_LE(p95, 0.02);
 }
 
+// Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
+// into the next through the light's first two moments, scatter as the true phase function does:
+// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.8e-3,
+// p95 2.0e-2 (max 5.0e-2, twilight); with the intermediate orders scattered isotropically
+// (Hillaire 2020) 2.7e-3 and 2.6e-2.
+TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
+  AtmosphereParams p = preset("earth");
+  p.mie.reset();
+  p.ozone.reset();
+  std::vector<RadianceTransmittance> fast, exact;
+  const LutSet f = bake(with_mode(p, MultipleScattering::fast, 0)), e = bake(with_mode(p, MultipleScattering::exact, 0));
+  for (const ViewAngles& view : multiple_scattering_test_views(p)) {
+    fast.push_back(f.sky(view.ray(p)));
+    exact.push_back(e.sky(view.ray(p)));
+  }
+  std::vector<double> err = compare_radiance(fast, exact).per_row;
+  std::sort(err.begin(), err.end());
+  const double p50 = err[err.size() / 2], p95 = err[size_t(0.95 * double(err.size()))];
+  std::printf("rayleigh only: fast against exact p50 %.3e p95 %.3e max %.3e\n", p50, p95, err.back());
+  EXPECT_LE(p50, 0.0022);
+  EXPECT_LE(p95, 0.022);
+}
+
 // The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in
 // effect), sun at the zenith, no absorption, black ground, exact multiple scattering.
 static const LutSet& plane_parallel_luts() {
