@@ -18,7 +18,9 @@ gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY
 add_executable(atmolut_long_tests test_monte_carlo.cpp test_multiple.cpp)
 target_compile_definitions(atmolut_long_tests PRIVATE ATMOLUT_LONG_TESTS)
 target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
-gtest_discover_tests(atmolut_long_tests PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+# Prefixed: test_multiple.cpp and test_monte_carlo.cpp are in both binaries, and CTest entries of
+# the same name share their properties (the long label took the accuracy entries out of CI).
+gtest_discover_tests(atmolut_long_tests TEST_PREFIX "long." PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 
 # The installed package works from a separate project: install to a scratch prefix, then
 # configure, build and run tests/package against it.
