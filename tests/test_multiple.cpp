@@ -74,6 +74,10 @@ Reference monte_carlo(const AtmosphereParams& p, size_t view_stride = 1) {
 struct Quantiles {
   double p50, p95, max;
 };
+Quantiles quantiles_of(std::vector<double> e) {
+  std::sort(e.begin(), e.end());
+  return {e[e.size() / 2], e[size_t(0.95 * double(e.size()))], e.back()};
+}
 Quantiles errors_against(const LutSet& luts, const Reference& ref) {
   std::vector<RadianceTransmittance> v;
   for (const ViewAngles& view : ref.views) v.push_back(luts.sky(view.ray(luts.params())));
@@ -85,8 +89,7 @@ Quantiles errors_against(const LutSet& luts, const Reference& ref) {
                   ref.views[i].sun_zenith * 57.29578, ref.views[i].azimuth * 57.29578, ref.values[i].radiance[0],
                   ref.values[i].radiance[1], ref.values[i].radiance[2], v[i].radiance[0], v[i].radiance[1],
                   v[i].radiance[2], e[i]);
-  std::sort(e.begin(), e.end());
-  return {e[e.size() / 2], e[size_t(0.95 * double(e.size()))], e.back()};
+  return quantiles_of(std::move(e));
 }
 
 AtmosphereParams with_mode(AtmosphereParams p, MultipleScattering mode, int orders) {
@@ -195,6 +198,19 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   EXPECT_LE(e.max, 0.042);
 }
 
+// fast against exact (no Monte Carlo) on the 72 views.
+static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name) {
+  const LutSet f = bake(with_mode(p, MultipleScattering::fast, 0)), e = bake(with_mode(p, MultipleScattering::exact, 0));
+  std::vector<RadianceTransmittance> fast, exact;
+  for (const ViewAngles& view : multiple_scattering_test_views(p)) {
+    fast.push_back(f.sky(view.ray(p)));
+    exact.push_back(e.sky(view.ray(p)));
+  }
+  const Quantiles q = quantiles_of(compare_radiance(fast, exact).per_row);
+  std::printf("%s: fast against exact p50 %.3e p95 %.3e max %.3e\n", name, q.p50, q.p95, q.max);
+  return q;
+}
+
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
@@ -203,18 +219,9 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
 TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
-  std::vector<RadianceTransmittance> fast, exact;
-  const LutSet f = bake(with_mode(p, MultipleScattering::fast, 0)), e = bake(with_mode(p, MultipleScattering::exact, 0));
-  for (const ViewAngles& view : multiple_scattering_test_views(p)) {
-    fast.push_back(f.sky(view.ray(p)));
-    exact.push_back(e.sky(view.ray(p)));
-  }
-  std::vector<double> err = compare_radiance(fast, exact).per_row;
-  std::sort(err.begin(), err.end());
-  const double p50 = err[err.size() / 2], p95 = err[size_t(0.95 * double(err.size()))];
-  std::printf("bright ground: fast against exact p50 %.3e p95 %.3e max %.3e\n", p50, p95, err.back());
-  EXPECT_LE(p50, 0.003);
-  EXPECT_LE(p95, 0.02);
+  const Quantiles q = fast_against_exact(p, "bright ground");
+  EXPECT_LE(q.p50, 0.003);
+  EXPECT_LE(q.p95, 0.02);
 }
 
 // Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
@@ -226,18 +233,9 @@ TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   AtmosphereParams p = preset("earth");
   p.mie.reset();
   p.ozone.reset();
-  std::vector<RadianceTransmittance> fast, exact;
-  const LutSet f = bake(with_mode(p, MultipleScattering::fast, 0)), e = bake(with_mode(p, MultipleScattering::exact, 0));
-  for (const ViewAngles& view : multiple_scattering_test_views(p)) {
-    fast.push_back(f.sky(view.ray(p)));
-    exact.push_back(e.sky(view.ray(p)));
-  }
-  std::vector<double> err = compare_radiance(fast, exact).per_row;
-  std::sort(err.begin(), err.end());
-  const double p50 = err[err.size() / 2], p95 = err[size_t(0.95 * double(err.size()))];
-  std::printf("rayleigh only: fast against exact p50 %.3e p95 %.3e max %.3e\n", p50, p95, err.back());
-  EXPECT_LE(p50, 0.0022);
-  EXPECT_LE(p95, 0.022);
+  const Quantiles q = fast_against_exact(p, "rayleigh only");
+  EXPECT_LE(q.p50, 0.0022);
+  EXPECT_LE(q.p95, 0.022);
 }
 
 // The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in
