@@ -253,11 +253,17 @@ std::vector<std::string> quantity_names(const std::vector<ScatteringQuantity>& q
 }
 
 // A 2D table's quantities, in texel order: its kind's, then a transfer table's shape.
-std::vector<std::string> sun_angle_quantities(SunAngleTableKind kind, bool with_shape) {
+// With the Mie peak, that light's six after them.
+std::vector<std::string> sun_angle_quantities(SunAngleTableKind kind, bool with_shape, bool with_peak = false) {
   std::vector<std::string> out{table_kind_name(kind)};
   if (with_shape)
     for (const char* name : kTransferMomentNames) out.emplace_back(name);
+  if (with_shape && with_peak)
+    for (const char* name : kTransferPeakNames) out.emplace_back(name);
   return out;
+}
+std::vector<std::string> sun_angle_quantities(const SunAngleTable& table) {
+  return sun_angle_quantities(table.kind(), table.has_shape(), table.has_mie_peak());
 }
 
 constexpr ScatteringQuantity kAllQuantities[] = {ScatteringQuantity::rayleigh, ScatteringQuantity::mie,
@@ -281,6 +287,10 @@ const char* quantity_meaning(const std::string& quantity) {
   if (quantity == "transfer_zz") return "the mean of that light times w_z^2";
   if (quantity == "transfer_hh") return "the mean of that light times w_h^2";
   if (quantity == "transfer_zh") return "the mean of that light times (w_z + w_h)^2 / 2";
+  if (quantity == "transfer_mie")
+    return "the part of Psi_ms that is single-scattered Mie light (peaked about the sun; scattered again through the "
+           "Mie-by-Mie kernel)";
+  if (quantity.rfind("transfer_mie_", 0) == 0) return "the same weighted mean as the transfer_ quantity of that name, of that Mie light";
   return "?";
 }
 
@@ -484,7 +494,7 @@ void prepare_scattering(PreparedTable& t, const ScatteringLut& lut, const Atmosp
 
 void prepare_sun_angle(PreparedTable& t, const SunAngleTable& table, const AtmosphereParams& params) {
   t.file = table_file(table.kind());
-  t.quantities = sun_angle_quantities(table.kind(), table.has_shape());
+  t.quantities = sun_angle_quantities(table);
   t.image.kind = table_kind_name(table.kind());
   t.image.axes = axes_text(sun_angle_axes(table.mu_s_texels(), table.r_texels()));
   t.image.width = table.mu_s_texels();
@@ -691,7 +701,9 @@ std::vector<ScatteringQuantity> quantities_from_channels(const LutFileInfo& info
 }
 
 // The file's quantities: its kind's, and for a multiple_transfer table the light's shape, all
-// five or none (a set baked before the shape existed evaluates its orders isotropically).
+// five or none (a set baked before the shape existed evaluates its orders isotropically), and
+// with the shape order 1's Mie light, all six or none (without them the Mie peak is in the
+// shape, as baked before it was kept apart).
 std::vector<std::string> check_sun_angle_channels(const LutFileInfo& info, SunAngleTableKind kind, const std::string& path) {
   const std::string kind_name = table_kind_name(kind);
   std::set<std::string> left(info.channels.begin(), info.channels.end());
@@ -706,12 +718,20 @@ std::vector<std::string> check_sun_angle_channels(const LutFileInfo& info, SunAn
       if (c.rfind(kind_name + ".", 0) != 0 && !left.erase(c)) missing.push_back(c);
     if (!missing.empty()) fail(path, "holds part of the light's shape: missing channel " + join(missing));
     if (left.empty()) return sun_angle_quantities(kind, true);
+    const std::vector<std::string> with_peak = sun_angle_quantities(kind, true, true);
+    for (size_t q = kTransferQuantities; q < with_peak.size(); ++q)
+      for (const std::string& c : rgb_channels(with_peak[q]))
+        if (!left.erase(c)) missing.push_back(c);
+    if (missing.size() < 3 * kTransferQuantities && !missing.empty())
+      fail(path, "holds part of the Mie peak: missing channel " + join(missing));
+    if (missing.empty() && left.empty()) return with_peak;
   }
   if (!left.empty())
     fail(path, "unexpected channel " + join(std::vector<std::string>(left.begin(), left.end())) + " (a " + kind_name +
                    " table holds " + kind_name + ".R/.G/.B" +
                    (kind == SunAngleTableKind::multiple_transfer ? ", and optionally transfer_up, transfer_sunward, "
-                                                                  "transfer_zz, transfer_hh and transfer_zh .R/.G/.B)"
+                                                                  "transfer_zz, transfer_hh and transfer_zh .R/.G/.B, "
+                                                                  "and with them the same six of transfer_mie)"
                                                                 : ")"));
   return sun_angle_quantities(kind, false);
 }
@@ -943,7 +963,7 @@ LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
       const SunAngleTableKind kind = irradiance ? SunAngleTableKind::sky_irradiance : SunAngleTableKind::multiple_transfer;
       SunAngleTable table = read_sun_angle_exr(path, m.params, kind);
       check_against_entry(expected, sun_angle_axes(table.mu_s_texels(), table.r_texels()),
-                          quantity_channels(sun_angle_quantities(kind, table.has_shape())), m.params.luts.format,
+                          quantity_channels(sun_angle_quantities(table)), m.params.luts.format,
                           {{"mu_s_min", table.mu_s_min()}}, path);
       (irradiance ? tables.irradiance : tables.multiple_transfer) = std::move(table);
     }

@@ -30,8 +30,11 @@ constexpr int kRayNodes = 8;
 // The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
 // and zenith nodes above and below the horizon.
 constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 8;
-// Azimuths on which order 2's and 3's peaked light is taken (see the density).
+// Azimuths on which order 2's and 3's peaked light is taken (see the density), and the fast
+// mode's order 1 Mie light.
 constexpr int kPeakedAzimuths = 4 * kDensityAzimuths;
+// The fast mode's later orders' gather: zenith nodes above and below the horizon, azimuths.
+constexpr int kGatherZenith = 8, kGatherAzimuths = 6;
 
 const GaussLegendre& ray_rule() {
   static const GaussLegendre rule(kRayNodes);
@@ -441,30 +444,57 @@ void view_in_frame(float v_z, float v_sin, double mu_s, double nu, float& v_h, f
 }
 // Per channel, what Rayleigh (f[0]) and Mie (f[1]) scatter of light with `shape` towards the
 // view (v_z, v_h, v_y2), per unit Psi and scattering coefficient: max(1 + gain1 m.v + gain2 v.T.v, 0).
+// With without_peak, Mie's is that of the light less order 1's Mie light (shape.mie_peak of Psi,
+// with its own shape shape.peak_v): the same sum of that light, times its part, comes off
+// before the clamp.
 void shape_factors(const float (&gain1)[2], const float (&gain2)[2], float v_z, float v_h, float v_y2,
-                   const LightShape& shape, float (&f)[2][3]) {
+                   const LightShape& shape, float (&f)[2][3], bool without_peak = false) {
   const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
-  const float* s = shape.v;  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each
+  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each; v.T.v with T traceless.
+  float m_v[3], t_vv[3];
+  const float* s = shape.v;
   for (int ch = 0; ch < 3; ++ch) {
-    const float t_vv = s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh;  // v.T.v, T traceless
-    const float m_v = s[ch] * v_z + s[3 + ch] * v_h;
-    for (int i = 0; i < 2; ++i) f[i][ch] = std::max(1.0f + gain1[i] * m_v + gain2[i] * t_vv, 0.0f);
+    m_v[ch] = s[ch] * v_z + s[3 + ch] * v_h;
+    t_vv[ch] = s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh;
+  }
+  if (without_peak) {
+    const float* q = shape.peak_v;
+    for (int ch = 0; ch < 3; ++ch) {
+      const float rho = shape.mie_peak[ch];
+      m_v[ch] -= rho * (q[ch] * v_z + q[3 + ch] * v_h);
+      t_vv[ch] -= rho * (q[6 + ch] * zz + q[9 + ch] * hh + q[12 + ch] * zh);
+    }
+  }
+  for (int ch = 0; ch < 3; ++ch) {
+    f[0][ch] = std::max(1.0f + gain1[0] * (s[ch] * v_z + s[3 + ch] * v_h) +
+                            gain2[0] * (s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh),
+                        0.0f);
+    f[1][ch] = std::max((without_peak ? 1.0f - shape.mie_peak[ch] : 1.0f) + gain1[1] * m_v[ch] + gain2[1] * t_vv[ch], 0.0f);
   }
 }
-Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu) {
+Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu,
+                       Rgb* mie_peak) {
+  if (mie_peak) *mie_peak = Rgb(0.0);
   if (!shape) return (t.sigma[0] + t.sigma[1]) * psi;
   float v_h, v_y2, f[2][3];
   view_in_frame(t.v_z, t.v_sin, mu_s, nu, v_h, v_y2);
-  shape_factors(t.gain1, t.gain2, t.v_z, v_h, v_y2, *shape, f);
+  // Order 1's Mie light, held apart (LightShape::mie_peak), scatters by Mie through the whole
+  // Mie-by-Mie kernel K(nu), applied by the caller (as if that light were a constant times the
+  // Mie phase about the sun); the l <= 2 sum takes Mie's scattering of the rest of the light.
+  const bool peaked = mie_peak && (shape->mie_peak[0] > 0.0f || shape->mie_peak[1] > 0.0f || shape->mie_peak[2] > 0.0f);
+  shape_factors(t.gain1, t.gain2, t.v_z, v_h, v_y2, *shape, f, peaked);
   Rgb out(0.0);
   for (int ch = 0; ch < 3; ++ch) out[ch] = psi[ch] * (t.sigma[0][ch] * f[0][ch] + t.sigma[1][ch] * f[1][ch]);
+  // Phase-free, per unit K (per steradian): 4 pi times the peak's sphere mean.
+  if (peaked)
+    for (int ch = 0; ch < 3; ++ch) (*mie_peak)[ch] = 4.0 * kPi * psi[ch] * shape->mie_peak[ch] * t.sigma[1][ch];
   return out;
 }
 }  // namespace
 
 Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
-                    double mu_s, double nu) {
-  return transfer_source_at(transfer_point(luts, densities, mu_v), psi, shape, mu_s, nu);
+                    double mu_s, double nu, Rgb* mie_peak) {
+  return transfer_source_at(transfer_point(luts, densities, mu_v), psi, shape, mu_s, nu, mie_peak);
 }
 
 Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
@@ -476,8 +506,10 @@ Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfe
     const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
     LightShape shape;
     const Rgb psi = transfer.lookup(transfer.radius_weights(n.r_t), mu_s_n, &shape);
-    const Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr, n.densities,
-                                  mu_at(r, mu, n.t, n.r_t), mu_s_n, nu);
+    Rgb peak;
+    Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr, n.densities, mu_at(r, mu, n.t, n.r_t),
+                            mu_s_n, nu, &peak);
+    if (base.params().mie) j += peak * mie_mie_kernel(*base.params().mie, nu);
     ms += j * n.to_start * n.weight;
   }
   return ms;
@@ -486,17 +518,32 @@ Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfe
 namespace {
 // A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
 // Psi times its ratio in the sums over the orders computed (isotropic where they are 0).
-std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped) {
+// Psi and the shape's five means from their kTransferQuantities RGB sums a texel (isotropic
+// where the sums are 0), into the texel's quantities q0.. (stride nq RGB quantities).
+void put_shaped(const std::vector<double>& psi, const std::vector<double>& sums, int nq, int q0, std::vector<float>& texels) {
   const size_t count = psi.size() / 3;
-  std::vector<float> texels(count * kTransferQuantities * 3);
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < 3; ++c) {
-      const double* sums = &shaped[i * kTransferQuantities * 3];
-      float* out = &texels[i * kTransferQuantities * 3];
+      const double* sum = &sums[i * kTransferQuantities * 3];
+      float* out = &texels[(i * nq + q0) * 3];
       out[c] = static_cast<float>(psi[i * 3 + c]);
       for (int q = 1; q < kTransferQuantities; ++q)
-        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sums[c] > 0.0 ? sums[q * 3 + c] / sums[c] : kTransferIsotropicMeans[q]));
+        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sum[c] > 0.0 ? sum[q * 3 + c] / sum[c] : kTransferIsotropicMeans[q]));
     }
+}
+// A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
+// Psi times its ratio in the sums over the orders computed; with mie_peak (order 1's Mie
+// light's sums), the same six of that light after them.
+std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped,
+                                 const std::vector<double>* mie_peak = nullptr) {
+  const int nq = mie_peak ? kTransferQuantitiesWithPeak : kTransferQuantities;
+  std::vector<float> texels(psi.size() * nq);
+  put_shaped(psi, shaped, nq, 0, texels);
+  if (mie_peak) {
+    std::vector<double> peak_mean(psi.size());
+    for (size_t i = 0; i < psi.size(); ++i) peak_mean[i] = std::min((*mie_peak)[(i / 3) * kTransferQuantities * 3 + i % 3], psi[i]);
+    put_shaped(peak_mean, *mie_peak, nq, kTransferQuantities, texels);
+  }
   return texels;
 }
 
@@ -517,7 +564,8 @@ double transfer_mu_s_min(const AtmosphereParams& params) {
   return 2.0 * dip >= 0.5 * kPi ? -1.0 : -std::sin(2.0 * dip);
 }
 
-SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options) {
+SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options,
+                                     const TransferGrid& grid) {
   const AtmosphereParams& p = base.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius, mu_s_min = transfer_mu_s_min(p);
   const size_t texel_count = size_t(mu_s_texels) * r_texels;
@@ -553,6 +601,10 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
   };
   std::vector<Gather> gather(texel_count);
   std::vector<float> psi(texel_count * 3);  // order 2: L_2 with the ground's first reflection
+  // Order 1's Mie light alone, kept apart (LightShape::mie_peak) where Mie's phase function has
+  // harmonics past l = 2 for the shape to miss: its kTransferQuantities sums, as `shaped` below.
+  const bool keep_peak = p.mie && std::abs(phase_moments(*p.mie, 3)[3]) > 1e-3;
+  std::vector<double> mie_peak(keep_peak ? texel_count * kTransferQuantities * 3 : 0, 0.0);
   // The irradiance on the ground of the light that Psi of the last order averages, by mu_s, as
   // a table of two equal rows: the last order's light reflected is the next order's (order 2's:
   // of the single-scattered sky; the sun's own is in order 2 already).
@@ -561,53 +613,121 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
   std::vector<double> shaped(texel_count * kTransferQuantities * 3, 0.0);
   const SunAngleTable layout(SunAngleTableKind::multiple_transfer, R_g, R_t, mu_s_min, mu_s_texels, r_texels,
                              std::vector<float>(texel_count * 3, 1.0f));
+  // Order 1's Mie light on a ring: cos(m phi) on the made (mirrored) azimuths of the grid, for
+  // its cosine series (m < made), and on those of kPeakedAzimuths, to sum the series there.
+  const int light_phi = grid.azimuths, fine_phi = kPeakedAzimuths;
+  const int made = light_phi / 2, fine_made = fine_phi / 2;
+  if (light_phi % 2 != 0 || made < 2 || made > fine_made) throw Error("transfer grid: an even 4 to 96 azimuths");
+  std::vector<double> cos_coarse(size_t(made) * made), cos_fine(size_t(made) * fine_made);
+  for (int m = 0; m < made; ++m) {
+    for (int j = 0; j < made; ++j) cos_coarse[size_t(m) * made + j] = std::cos(m * (j + 0.5) * 2.0 * kPi / light_phi);
+    for (int q = 0; q < fine_made; ++q) cos_fine[size_t(q) * made + m] = std::cos(m * (q + 0.5) * 2.0 * kPi / fine_phi);
+  }
   parallel_for(r_texels, options, "multiple-scattering transfer", [&](int ri) {
     std::vector<Direction> dirs;
     std::vector<CachedNode> cached;
+    struct Fine {
+      double mu, w_h, weight, phase;
+      Rgb pf;
+      bool hits;
+    };
+    std::vector<Fine> fine;
+    std::vector<Rgb> series, pf_mie;  // a ring's cosine series; Mie's phase-free light per direction
     for (int mi = 0; mi < mu_s_texels; ++mi) {
       double r, mu_s;
       sun_angle_r_mu_s_from_index(R_g, R_t, mu_s_min, {double(mi), double(ri)}, mu_s_texels, r_texels, r, mu_s);
       Gather& g = gather[size_t(ri) * mu_s_texels + mi];
-      // 8 + 8 zenith nodes split at the horizon, 6 azimuths: the light of the orders is smooth
-      // in azimuth, less so in zenith (brightest at the horizon). At the same 48 directions made
-      // (mirrored) as 6 + 6 x 8, the isotropic atmosphere, where only the grids err, measures
-      // p95 3.8 % against 4.5 % and earth p95 5.0 % against 6.5 % (12 + 12 x 24: 5.3 %).
-      sphere_directions(r, R_g, 8, 6, false, true, dirs);
-      // The single-scattered light arrives with its true phase functions (Hillaire 2020, eq. 6,
-      // takes them isotropic), each normalised over these 96 directions (48 made, mirrored) so
-      // that the sphere mean keeps the light's energy though the Mie peak falls between them.
-      double norm_r = 0.0, norm_m = 0.0;
+      // Order 1's light (sun -> scatter -> x, and the sun's light off the ground) arrives with
+      // its true phase functions (Hillaire 2020, eq. 6, takes them isotropic), each normalised
+      // over the directions that sum it, so that its sphere mean keeps the light's energy where
+      // the Mie peak falls between them. It is summed on a finer grid than the later orders:
+      // the peak times the light along each direction (a product the normalisation cannot keep)
+      // is sharp, which cost mars's twilight sky a third of its blue order 2 at 96 directions.
+      sphere_directions(r, R_g, grid.zenith_sky, grid.azimuths, false, true, dirs, grid.zenith_ground);
+      double norm_r = 0.0;
       for (const Direction& dir : dirs) {
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
         if (p.rayleigh) norm_r += dir.weight * component_phase(*p.rayleigh, nu);
-        if (p.mie) norm_m += dir.weight * component_phase(*p.mie, nu);
       }
       Rgb l2(0.0);
-      for (const Direction& dir : dirs) {
-        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
-        const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
-        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
-        Rgb lf(0.0);
-        if (p.rayleigh && norm_r > 0.0) lf += single.rayleigh * (component_phase(*p.rayleigh, nu) / norm_r);
-        if (p.mie && norm_m > 0.0) lf += single.mie * (component_phase(*p.mie, nu) / norm_m);
-        const double w = dir.weight / (4.0 * kPi);
-        if (dir.hits_ground) {
-          const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
-          const Rgb t = base.transmittance_along(r, dir.mu, d, true);
-          lf += t * base.transmittance_to_point_sun(R_g, mu_s_g) * (std::max(mu_s_g, 0.0) / kPi) * p.ground_albedo;
-          const Rgb wg = t * (w / kPi) * p.ground_albedo;
-          g.ground.push_back({{}, float(mu_s_g), {float(wg.r), float(wg.g), float(wg.b)}});
-        }
-        const int ground_entry = dir.hits_ground ? int(g.ground.size()) - 1 : -1;
+      double* sums = &shaped[(size_t(ri) * mu_s_texels + mi) * kTransferQuantities * 3];
+      double* peak_sums = keep_peak ? &mie_peak[(size_t(ri) * mu_s_texels + mi) * kTransferQuantities * 3] : nullptr;
+      // Light from direction (mu, w_h) of weight dir_weight (over 4 pi steradians) into Psi, the
+      // shape's sums and the ground's irradiance.
+      auto add_light = [&](const Rgb& lf, double mu, double w_h, double dir_weight, bool hits_ground) {
+        const double w = dir_weight / (4.0 * kPi);
         l2 += lf * w;
-        if (ri == 0 && !dir.hits_ground)
+        if (ri == 0 && !hits_ground)
           for (int c = 0; c < 3; ++c) {
-            const float e = float(lf[c] * dir.weight * dir.mu);
+            const float e = float(lf[c] * dir_weight * mu);
             ground[size_t(mi) * 3 + c] += e;
             ground[(size_t(mu_s_texels) + mi) * 3 + c] += e;
           }
-        const double w_h = dir.sin_theta * dir.cos_phi;
-        add_shaped_light(&shaped[(size_t(ri) * mu_s_texels + mi) * kTransferQuantities * 3], lf * w, dir.mu, w_h);
+        add_shaped_light(sums, lf * w, mu, w_h);
+      };
+      pf_mie.resize(dirs.size());
+      for (size_t k = 0; k < dirs.size(); ++k) {
+        const Direction& dir = dirs[k];
+        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+        const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
+        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
+        pf_mie[k] = single.mie;
+        Rgb lf(0.0);
+        if (p.rayleigh && norm_r > 0.0) lf += single.rayleigh * (component_phase(*p.rayleigh, nu) / norm_r);
+        if (dir.hits_ground) {
+          const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
+          lf += base.transmittance_along(r, dir.mu, d, true) * base.transmittance_to_point_sun(R_g, mu_s_g) *
+                (std::max(mu_s_g, 0.0) / kPi) * p.ground_albedo;
+        }
+        add_light(lf, dir.mu, dir.sin_theta * dir.cos_phi, dir.weight, dir.hits_ground);
+      }
+      if (p.mie) {
+        // Mie's peak is sharper in azimuth than the grid's azimuths: on each ring, the phase-free
+        // light (smooth) from its cosine series times the phase function itself, on
+        // kPeakedAzimuths (the product on 6 azimuths measured Psi p95 2.3 % on earth, 8 % on mars,
+        // at 24 + 24 zenith nodes).
+        double norm_m = 0.0;
+        fine.clear();
+        series.resize(made);
+        for (size_t ring = 0; ring * made < dirs.size(); ++ring) {
+          const Direction& d0 = dirs[ring * made];
+          for (int m = 0; m < made; ++m) {
+            series[m] = Rgb(0.0);
+            for (int j = 0; j < made; ++j) series[m] += pf_mie[ring * made + j] * cos_coarse[size_t(m) * made + j];
+            series[m] *= (m == 0 ? 2.0 : 4.0) / light_phi;
+          }
+          for (int q = 0; q < fine_made; ++q) {
+            const double* cos_m = &cos_fine[size_t(q) * made];
+            const double cos_phi = cos_m[1];
+            Rgb pf(0.0);
+            for (int m = 0; m < made; ++m) pf += series[m] * cos_m[m];
+            const double phase = component_phase(*p.mie, sun_nu(d0.mu, d0.sin_theta, cos_phi, mu_s));
+            const double weight = d0.weight * light_phi / fine_phi;
+            norm_m += weight * phase;
+            fine.push_back({d0.mu, d0.sin_theta * cos_phi, weight, phase, glm::max(pf, Rgb(0.0)), d0.hits_ground});
+          }
+        }
+        for (const Fine& f : fine) {
+          if (!(norm_m > 0.0)) break;
+          const Rgb l_mie = f.pf * (f.phase / norm_m);
+          add_light(l_mie, f.mu, f.w_h, f.weight, f.hits);
+          if (peak_sums) add_shaped_light(peak_sums, l_mie * (f.weight / (4.0 * kPi)), f.mu, f.w_h);
+        }
+      }
+      // The later orders' gather: 8 + 8 zenith nodes split at the horizon, 6 azimuths: their
+      // light is smooth in azimuth, less so in zenith (brightest at the horizon). At the same 48
+      // directions made (mirrored) as 6 + 6 x 8, the isotropic atmosphere, where only the grids
+      // err, measures p95 3.8 % against 4.5 % and earth p95 5.0 % against 6.5 % (12 + 12 x 24: 5.3 %).
+      sphere_directions(r, R_g, kGatherZenith, kGatherAzimuths, false, true, dirs);
+      for (const Direction& dir : dirs) {
+        const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
+        const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
+        const double w = dir.weight / (4.0 * kPi), w_h = dir.sin_theta * dir.cos_phi;
+        if (dir.hits_ground) {
+          const Rgb wg = base.transmittance_along(r, dir.mu, d, true) * (w / kPi) * p.ground_albedo;
+          g.ground.push_back({{}, float(mu_s_at(r, mu_s, nu, d, R_g)), {float(wg.r), float(wg.g), float(wg.b)}});
+        }
+        const int ground_entry = dir.hits_ground ? int(g.ground.size()) - 1 : -1;
         cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
         for (const CachedNode& n : cached) {
           const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
@@ -729,7 +849,8 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
     }
   }
   return SunAngleTable(SunAngleTableKind::multiple_transfer, R_g, R_t, mu_s_min, mu_s_texels, r_texels,
-                       shaped_texels(total, shaped), kTransferQuantities);
+                       shaped_texels(total, shaped, keep_peak ? &mie_peak : nullptr),
+                       keep_peak ? kTransferQuantitiesWithPeak : kTransferQuantities);
 }
 
 ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
@@ -743,7 +864,10 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
   const bool with_multiple = multiple.transfer || multiple.table;
   if (with_multiple) quantities.push_back(ScatteringQuantity::multiple);
   const int source_mie = multiple.table ? multiple.table->quantity_index(ScatteringQuantity::multiple_mie) : -1;
-  if (source_mie >= 0) quantities.push_back(ScatteringQuantity::multiple_mie);
+  // The fast mode's Mie peak (order 1's Mie light scattered again by Mie) is kept without its
+  // kernel, like the orders' order 2.
+  const bool transfer_mie = multiple.transfer && multiple.transfer->has_mie_peak() && p.mie;
+  if (source_mie >= 0 || transfer_mie) quantities.push_back(ScatteringQuantity::multiple_mie);
   const size_t nq = quantities.size();
   const int width = sizes.nu * sizes.mu_s;
   std::vector<float> texels(size_t(width) * sizes.r * sizes.mu * nq * 3);
@@ -787,7 +911,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     const int texel_count = sizes.nu * sizes.mu_s;
     std::vector<double> mu_s_of(texel_count), nu_of(texel_count);
     std::vector<char> edge_inside(texel_count, 0);
-    std::vector<Rgb> sr(texel_count, Rgb(0.0)), sm(texel_count, Rgb(0.0)), ms(texel_count, Rgb(0.0));
+    std::vector<Rgb> sr(texel_count, Rgb(0.0)), sm(texel_count, Rgb(0.0)), ms(texel_count, Rgb(0.0)),
+        ms_peak(texel_count, Rgb(0.0));
     std::vector<double> crossings;
     for (int j = 0; j < texel_count; ++j) {
       const int nu_i = j / sizes.mu_s, mu_s_i = j % sizes.mu_s;
@@ -821,7 +946,10 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       for (int j = 0; j < texel_count; ++j) {
         const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
         const Rgb psi = multiple.transfer->lookup(n.at_r, mu_s_t, with_shape ? &shape : nullptr);
-        ms[j] += n.weight * transfer_source_at(n.point, psi, with_shape ? &shape : nullptr, mu_s_t, nu_of[j]);
+        Rgb peak;
+        ms[j] += n.weight * transfer_source_at(n.point, psi, with_shape ? &shape : nullptr, mu_s_t, nu_of[j],
+                                               transfer_mie ? &peak : nullptr);
+        if (transfer_mie) ms_peak[j] += n.weight * peak;
       }
     }
     for (int j = 0; j < texel_count; ++j) {
@@ -834,7 +962,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         if (p.rayleigh) single.rayleigh = sr[j] * p.rayleigh->scattering;
         if (p.mie) single.mie = sm[j] * p.mie->scattering;
       }
-      Rgb ms_mie(0.0);
+      Rgb ms_mie = ms_peak[j];
       if (multiple.table && source_multiple >= 0) {
         Rgb q[4];
         multiple.table->lookup(source_row, mu_s, nu, q);
@@ -849,7 +977,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       if (with_single && p.rayleigh) put(single.rayleigh);
       if (with_single && p.mie) put(single.mie);
       if (with_multiple) put(ms[j]);
-      if (source_mie >= 0) put(ms_mie);
+      if (source_mie >= 0 || transfer_mie) put(ms_mie);
     }
   });
   return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));

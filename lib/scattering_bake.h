@@ -38,7 +38,15 @@ double transfer_mu_s_min(const AtmosphereParams& params);
 // functions and the ground's first reflection, the orders after it each gathered from the last
 // across the table (scattered there through the last order's shape, as transfer_source does,
 // with the ground's reflection of the last order's light) instead of Hillaire's L_2 / (1 - f_ms).
-SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options);
+// Order 1's light is summed on zenith nodes above and below the horizon (crowded towards it)
+// and azimuths, finer than the later orders' gather: the Mie peak times the light along each
+// direction is sharp. Against 24 + 24 zenith nodes x 48 azimuths the default's Psi measures p95
+// 0.54 % (earth) and 1.9 % (mars), where the gather's 8 + 8 x 6 gave 9.6 % and 30 %.
+struct TransferGrid {
+  int zenith_sky = 16, zenith_ground = 8, azimuths = 8;
+};
+SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options,
+                                     const TransferGrid& grid = {});
 
 // Multiple scattering over [0, d] of a ray from the transfer table: the integral of T times
 // transfer_source, unit solar irradiance.
@@ -142,8 +150,10 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d);
 // harmonics up to l = 2 through each phase function (Funk-Hecke), exact for Rayleigh, whose
 // phase has none above. Without a shape (nullptr), sigma_s Psi: isotropic (Hillaire 2020).
 // The phase moments are luts.phase_moments().
+// With mie_peak and a shape holding order 1's Mie light (LightShape::mie_peak), that light's Mie
+// scattering goes to *mie_peak instead, phase-free: to be multiplied by mie_mie_kernel(nu).
 Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
-                    double mu_s, double nu);
+                    double mu_s, double nu, Rgb* mie_peak = nullptr);
 
 // Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,

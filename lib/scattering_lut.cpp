@@ -205,9 +205,17 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shap
                             size_t(wy.i1) * mu_s_texels_ + wx.i0, size_t(wy.i1) * mu_s_texels_ + wx.i1};
   // Psi's logs (4 floats, the last unused), then with the shape its 15 ratios (and one unused).
   detail::Float4 acc[5] = {};
-  if (shape && has_shape()) {
+  if (shape && has_mie_peak()) {
+    detail::Float4 all[10] = {};
+    blend_vectors<10>(blend_texels_.data(), corner, blend_stride_, w, all);
+    acc[0] = all[0];
+    std::memcpy(shape->v, &all[1], sizeof shape->v);  // all[1..4] are contiguous: 16 floats, 15 used
+    std::memcpy(shape->mie_peak, &all[5], sizeof shape->mie_peak);
+    std::memcpy(shape->peak_v, &all[6], sizeof shape->peak_v);
+  } else if (shape && has_shape()) {
     blend_vectors<5>(blend_texels_.data(), corner, blend_stride_, w, acc);
     std::memcpy(shape->v, &acc[1], sizeof shape->v);  // acc[1..4] are contiguous: 16 floats, 15 used
+    std::fill(shape->mie_peak, shape->mie_peak + 3, 0.0f);
   } else {
     blend_vectors<1>(blend_texels_.data(), corner, blend_stride_, w, acc);
     if (shape) *shape = LightShape{};
@@ -244,9 +252,11 @@ SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, doubl
   const std::string name = table_kind_name(kind);
   if (mu_s_texels_ < 2 || r_texels_ < 2) throw Error(name + " LUT: each axis needs at least 2 texels");
   if (!(mu_s_min_ >= -1.0 && mu_s_min_ < 1.0)) throw Error(name + " LUT: mu_s_min outside [-1, 1)");
-  if (quantities_ != 1 && !(kind_ == SunAngleTableKind::multiple_transfer && quantities_ == kTransferQuantities))
-    throw Error(name + " LUT: " + std::to_string(quantities_) + " quantities (1, or " +
-                std::to_string(kTransferQuantities) + " for a multiple_transfer table with the light's shape)");
+  if (quantities_ != 1 && !(kind_ == SunAngleTableKind::multiple_transfer &&
+                            (quantities_ == kTransferQuantities || quantities_ == kTransferQuantitiesWithPeak)))
+    throw Error(name + " LUT: " + std::to_string(quantities_) + " quantities (1, or for a multiple_transfer table " +
+                std::to_string(kTransferQuantities) + " with the light's shape or " +
+                std::to_string(kTransferQuantitiesWithPeak) + " with its Mie peak too)");
   const size_t count = size_t(mu_s_texels_) * r_texels_;
   if (texels_.size() != count * 3 * quantities_)
     throw Error(name + " LUT: " + std::to_string(texels_.size()) + " values for " + std::to_string(mu_s_texels_) + " x " +
@@ -255,29 +265,37 @@ SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, doubl
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < 3; ++c) first[i * 3 + c] = texels_[i * 3 * quantities_ + c];
   const std::vector<float> logs = floored_logs(first, 3);
-  blend_stride_ = has_shape() ? 20 : 4;
+  blend_stride_ = has_mie_peak() ? 40 : has_shape() ? 20 : 4;
   blend_texels_.assign(count * blend_stride_, 0.0f);
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < 3; ++c) blend_texels_[i * blend_stride_ + c] = logs[i * 3 + c];
   if (!has_shape()) return;
-  // The five weighted means as ratios to Psi, turned into the LightShape's moments; a texel
-  // without light (the night side) takes the isotropic shape, all zero.
+  // The five weighted means as ratios to their light's mean, turned into LightShape's moments;
+  // a texel without light (the night side) takes the isotropic shape, all zero. Each weight is
+  // in [0, 1] and w_z^2 + w_h^2 <= 1, so are the ratios of any light; clamped there, so that half
+  // floats rounding a dim texel's values apart, or a hand-made file, cannot make a shape no
+  // light has.
+  const auto moments = [](const float* q, float* out, int c) {  // q: the light's mean, channel c
+    const double mean = q[0];
+    if (!(mean > 0.0)) return;
+    const auto ratio = [&](int k) { return std::clamp(double(q[3 * k]) / mean, 0.0, 1.0); };
+    const double up = ratio(1), sunward = ratio(2), zz = ratio(3), hh = std::min(ratio(4), 1.0 - zz), zh = ratio(5);
+    out[0 * 3 + c] = float(2.0 * up - 1.0);
+    out[1 * 3 + c] = float(2.0 * sunward - 1.0);
+    out[2 * 3 + c] = float(zz - 1.0 / 3.0);
+    out[3 * 3 + c] = float(hh - 1.0 / 3.0);
+    out[4 * 3 + c] = float(zh - 0.5 * (zz + hh));
+  };
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < 3; ++c) {
       const float* q = &texels_[i * 3 * quantities_ + c];
-      const double psi = q[0];
-      if (!(psi > 0.0)) continue;
-      // Each weight is in [0, 1] and w_z^2 + w_h^2 <= 1, so are the ratios of any light; clamped
-      // there, so that half floats rounding a dim texel's values apart, or a hand-made file,
-      // cannot make a shape no light has.
-      const auto ratio = [&](int k) { return std::clamp(double(q[3 * k]) / psi, 0.0, 1.0); };
-      const double up = ratio(1), sunward = ratio(2), zz = ratio(3), hh = std::min(ratio(4), 1.0 - zz), zh = ratio(5);
-      float* out = &blend_texels_[i * blend_stride_ + 4];
-      out[0 * 3 + c] = float(2.0 * up - 1.0);
-      out[1 * 3 + c] = float(2.0 * sunward - 1.0);
-      out[2 * 3 + c] = float(zz - 1.0 / 3.0);
-      out[3 * 3 + c] = float(hh - 1.0 / 3.0);
-      out[4 * 3 + c] = float(zh - 0.5 * (zz + hh));
+      float* out = &blend_texels_[i * blend_stride_];
+      moments(q, out + 4, c);
+      if (!has_mie_peak()) continue;
+      // Order 1's Mie light: its part of Psi (at most all of it), then its own shape.
+      const double psi = q[0], peak = q[3 * kTransferQuantities];
+      out[20 + c] = psi > 0.0 ? float(std::clamp(peak / psi, 0.0, 1.0)) : 0.0f;
+      moments(q + 3 * kTransferQuantities, out + 24, c);
     }
 }
 

@@ -741,10 +741,12 @@ ScatteringLut make_scattering(const AtmosphereParams& p, std::vector<ScatteringQ
 // multiple_transfer has no size in the parameters: 6 x 5 texels, unlike the irradiance table.
 // It holds the light's shape (kTransferQuantities quantities) unless `with_shape` is false, as
 // in sets baked before the shape existed.
-SunAngleTable make_sun_table(const AtmosphereParams& p, SunAngleTableKind kind, bool with_shape = true) {
+// With with_peak, order 1's Mie light's six quantities too (kTransferQuantitiesWithPeak).
+SunAngleTable make_sun_table(const AtmosphereParams& p, SunAngleTableKind kind, bool with_shape = true,
+                             bool with_peak = false) {
   const bool irradiance = kind == SunAngleTableKind::sky_irradiance;
   const int mu_s = irradiance ? p.luts.irradiance_mu_s : 6, r = irradiance ? p.luts.irradiance_r : 5;
-  const int quantities = irradiance || !with_shape ? 1 : kTransferQuantities;
+  const int quantities = irradiance || !with_shape ? 1 : with_peak ? kTransferQuantitiesWithPeak : kTransferQuantities;
   return SunAngleTable(kind, p.bottom_radius, p.top_radius, irradiance ? -0.25 : -0.5, mu_s, r,
                        pattern_texels(size_t(mu_s) * size_t(r), size_t(quantities)), quantities);
 }
@@ -1020,6 +1022,29 @@ TEST_F(InScatterExrTest, TransferTableWithoutShapeLoads) {
                     read_sun_angle_exr((full / kMultipleTransferFile).string(), p, SunAngleTableKind::multiple_transfer);
                   }),
                   "holds part of the light's shape: missing channel transfer_zz.G");
+}
+
+// A transfer table holding order 1's Mie light apart writes its six quantities as transfer_mie*
+// channels and loads back the same; a file with part of them is refused.
+TEST_F(InScatterExrTest, TransferTableWithMiePeakRoundTrips) {
+  const AtmosphereParams p = inscatter_params(StorageFormat::float32);
+  InScatterTables tables = all_tables(p);
+  tables.multiple_transfer = make_sun_table(p, SunAngleTableKind::multiple_transfer, true, true);
+  const LutSet set = inscatter_set(p, std::move(tables));
+  const fs::path d = dir_ / "peak";
+  write_lut_set(set, d.string());
+  const LutFileInfo mt = read_lut_file_info((d / kMultipleTransferFile).string());
+  EXPECT_EQ(mt.channels.size(), size_t(3 * kTransferQuantitiesWithPeak));
+  const LutSet loaded = load_lut_set(d.string());
+  ASSERT_TRUE(loaded.multiple_transfer());
+  EXPECT_TRUE(loaded.multiple_transfer()->has_mie_peak());
+  EXPECT_EQ(loaded.multiple_transfer()->texels(), set.multiple_transfer()->texels());
+  expect_same_tables(set, loaded, false);
+  rewrite_exr(d / kMultipleTransferFile, drop_channels({"transfer_mie_hh.B"}));
+  EXPECT_CONTAINS(error_of([&] {
+                    read_sun_angle_exr((d / kMultipleTransferFile).string(), p, SunAngleTableKind::multiple_transfer);
+                  }),
+                  "holds part of the Mie peak: missing channel transfer_mie_hh.B");
 }
 
 TEST_F(InScatterExrTest, EveryTableFloat16RoundTripEqualsTheRoundedTables) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -268,6 +269,76 @@ TEST(TransferSource, ExactWhereThePhaseOrTheLightStopsAtL2) {
       // Without the shape: isotropic, sigma Psi.
       EXPECT_NEAR(detail::transfer_source(luts, psi, nullptr, density, v[0], 0.3, nu).g, c.scattering.g * psi.g, 1e-12);
     }
+  }
+}
+
+// Light that is a constant times the Mie phase about the sun (order 1's Mie light where its
+// phase-free part varies slowly) scatters by Mie through the whole Mie-by-Mie kernel; held apart
+// (a kTransferQuantitiesWithPeak table), the l <= 2 sum takes only the rest of the light, so a
+// rest with harmonics up to 2 makes the last scattering exact but for the kernel's table
+// (measured 2e-6, float). Held in the shape instead, the l <= 2 sum of a Henyey-Greenstein
+// g = 0.8 phase misses the peak: up to 60 % off over the 7 views.
+TEST(TransferSource, MiePeakScattersThroughTheWholeKernel) {
+  AtmosphereParams p = preset("earth");
+  p.ozone.reset();
+  p.rayleigh.reset();
+  p.luts.transmittance_mu = 32;
+  p.luts.transmittance_r = 8;
+  Component c;
+  c.scattering = Rgb(1.0, 2.0, 3.0);
+  c.phase = PhaseKind::henyey_greenstein;
+  c.g = 0.8;
+  p.mie = c;
+  constexpr double kMuS = 0.3;
+  const double s_h = std::sqrt(1.0 - kMuS * kMuS);
+  const Field rest{kMuS, 2};
+  auto peak = [&](double w_z, double w_h) { return 0.7 * 4.0 * std::numbers::pi * component_phase(c, w_z * kMuS + w_h * s_h); };
+  double means[2][kTransferQuantities] = {};  // all of the light, then the peak alone
+  over_sphere([&](double w_z, double w_h, double w_y, double w) {
+    double weights[kTransferQuantities];
+    transfer_weights(w_z, w_h, weights);
+    const double l_peak = peak(w_z, w_h) * w / (4.0 * std::numbers::pi), l = rest(w_z, w_h, w_y) * w / (4.0 * std::numbers::pi) + l_peak;
+    for (int q = 0; q < kTransferQuantities; ++q) {
+      means[0][q] += l * weights[q];
+      means[1][q] += l_peak * weights[q];
+    }
+  });
+  for (int held = 0; held < 2; ++held) {
+    const int nq = held ? kTransferQuantitiesWithPeak : kTransferQuantities;
+    std::vector<float> texels;
+    for (int t = 0; t < 4; ++t)
+      for (int q = 0; q < nq; ++q)
+        for (int ch = 0; ch < 3; ++ch) texels.push_back(float(means[q / kTransferQuantities][q % kTransferQuantities]));
+    InScatterTables tables;
+    tables.multiple_transfer = SunAngleTable(SunAngleTableKind::multiple_transfer, p.bottom_radius, p.top_radius, -1.0, 2, 2, texels, nq);
+    const LutSet luts(p, bake_optical_depth_lut(p), tables);
+    EXPECT_EQ(luts.multiple_transfer()->has_mie_peak(), held == 1);
+    LightShape shape;
+    const Rgb psi = luts.multiple_transfer()->lookup(luts.multiple_transfer()->radius_weights(p.bottom_radius), kMuS, &shape);
+    Columns density;
+    density[ComponentId::mie] = 1.0;
+    const double views[][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0.6, 0.48, 0.64}, {-0.3, -0.8, 0.5196152422706632}};
+    double worst = 0.0;
+    for (const auto& v : views) {
+      double direct = 0.0;
+      over_sphere([&](double w_z, double w_h, double w_y, double w) {
+        direct += component_phase(c, v[0] * w_z + v[1] * w_h + v[2] * w_y) * (rest(w_z, w_h, w_y) + peak(w_z, w_h)) * w;
+      });
+      const double nu = v[0] * kMuS + v[1] * s_h;
+      Rgb kernel_free;  // set by transfer_source: sequenced before it is read
+      Rgb j = detail::transfer_source(luts, psi, &shape, density, v[0], kMuS, nu, &kernel_free);
+      j += kernel_free * detail::mie_mie_kernel(c, nu);
+      if (!held) {
+        EXPECT_EQ(kernel_free.g, 0.0);
+      }
+      for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(j[ch] / (c.scattering[ch] * direct) - 1.0));
+    }
+    if (held) {
+      EXPECT_LT(worst, 1e-4);
+    } else {
+      EXPECT_GT(worst, 0.2);
+    }
+    std::printf("mie peak %s: worst relative error %.2e over 7 views\n", held ? "held apart" : "in the shape", worst);
   }
 }
 

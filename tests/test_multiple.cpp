@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include <atmolut/accuracy.h>
 #include <atmolut/geometry.h>
@@ -18,6 +20,7 @@
 #include <atmolut/reference.h>
 
 #include "../lib/quadrature.h"
+#include "../lib/scattering_bake.h"
 #include "test_scenes.h"
 
 using namespace atmolut;
@@ -134,16 +137,17 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 }
 
 #ifdef ATMOLUT_LONG_TESTS
-// fast's bounds: its figures against cached 0.5 % (earth) and 1 % (mars) runs, p95 4.5 % and
-// 29.1 %, max 18.6 % and 66.7 %, plus that noise.
+// fast's bounds: its figures against cached 0.5 % (earth) and 1 % (mars) runs, p95 3.1 % and
+// 23.9 %, max 17.2 % and 49.8 %, plus that noise.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.05, 0.2}, Bounds{"mars", 0.019, 0.025, 0.31, 0.7},
+                         ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.035, 0.18}, Bounds{"mars", 0.019, 0.025, 0.25, 0.52},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
 // earth exact p95 2.4e-2 max 4.7e-2 (4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 5.05e-2 max 0.186 (6.3e-2
+// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 5.03e-2 max 0.172 (5.05e-2
+// and 0.186 before order 1's light had its own grid and Mie peak; 6.3e-2
 // and 0.232 with isotropic intermediate orders, each order reflecting its own light on the
 // ground and the transfer's suns over [-1, 1]; 8.1e-2 and
 // 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
@@ -151,29 +155,33 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.294 max 0.666
-// (0.310 and 0.733 before the three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
+// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.227 max 0.527
+// (0.294 and 0.666 before order 1's Mie peak was kept apart and its light got its own grid;
+// 0.310 and 0.733 before that stop's three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
 // issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs measure earth exact p95 0.96-0.98 %,
 // max 1.65-1.9 % (met); mars p95 1.7 %, max 2.2 % (not met); fast (target 5 % p95) earth p95
-// 4.5 %, max 18.6 % (0.5 % Monte Carlo), mars 29 % and 67 % (1 %): its last scattering sees
-// the light to l = 2 only, too little for the forward peak of mars's dust and of twilight.
+// 3.1 %, max 17.2 % (0.5 % Monte Carlo), mars 24 % and 50 % (1 %): its orders scatter the light
+// to l = 2 only (order 1's Mie peak apart), too little for the forward peak of the later orders
+// in mars's dust and in twilight.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.053, 0.195}, Bounds{"mars", 0.031, 0.074, 0.305, 0.69}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.053, 0.18}, Bounds{"mars", 0.031, 0.074, 0.235, 0.55}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
 // With one isotropically scattering component (earth's Rayleigh coefficients and profile, no
 // ozone) the fast mode's isotropic model is exact: a point's light of orders >= 2 is a function
 // of (r, mu_s) alone and scatters the same way into every view. What is left is its numerics
-// (the 32 x 32 transfer table, 8 + 8 zenith x 6 azimuth directions, the 4D table), so this
+// (the 32 x 32 transfer table, order 1 on 16 + 8 zenith x 8 azimuths and the later orders on
+// 8 + 8 x 6, the 4D table), so this
 // bounds them without the phase-function approximation. The orders iterated across the table
 // measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
 // max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
 // itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
-// views): fast p95 3.3 %, max 3.6 %, as exact (2.9 %, 3.6 %): the Monte Carlo's noise (3.8 % and
-// 4.5 % while each order reflected its own light on the ground, leaving the single-scattered
-// sky's reflection out, and the transfer's suns spanned [-1, 1]; 4.5 % and 6.0 % on 6 + 6 x 8
-// directions).
+// views): fast p95 3.8 %, max 4.0 %, against exact's 2.9 % and 3.6 %: within the Monte Carlo's
+// noise (3.3 % and 3.6 % with order 1's light on the gather's 8 + 8 x 6 directions, which its
+// own grid test finds 10 % off on earth; 3.8 % and 4.5 % while each order reflected its own
+// light on the ground, leaving the single-scattered sky's reflection out, and the transfer's
+// suns spanned [-1, 1]; 4.5 % and 6.0 % on 6 + 6 x 8 directions).
 static AtmosphereParams isotropic_earth() {
   AtmosphereParams p = preset("earth");
   Component iso = *p.rayleigh;
@@ -193,8 +201,8 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   std::printf("isotropic: %zu views, Monte Carlo standard error <= %.3f\n", ref.views.size(), ref.worst_relative_error);
   std::printf("isotropic: fast p50 %.3e p95 %.3e max %.3e; exact p50 %.3e p95 %.3e max %.3e\n", f.p50, f.p95, f.max,
               e.p50, e.p95, e.max);
-  EXPECT_LE(f.p95, 0.034);
-  EXPECT_LE(f.max, 0.038);
+  EXPECT_LE(f.p95, 0.039);
+  EXPECT_LE(f.max, 0.041);
   EXPECT_LE(e.max, 0.042);
 }
 
@@ -214,28 +222,31 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
-// 1.8e-3, p95 1.9e-2 (max 7.1e-2, deep twilight); 4.2e-2 and 0.158 when each order reflected its
-// own light on the ground, which left the single-scattered sky's reflection out.
+// 1.6e-3, p95 2.5e-2 (max 7.4e-2, deep twilight; 1.8e-3 and 1.9e-2 with order 1's light on the
+// gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
+// views); 4.2e-2 and 0.158 when each order reflected its own light on the ground, which left
+// the single-scattered sky's reflection out.
 TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
   const Quantiles q = fast_against_exact(p, "bright ground");
-  EXPECT_LE(q.p50, 0.003);
-  EXPECT_LE(q.p95, 0.02);
+  EXPECT_LE(q.p50, 0.0018);
+  EXPECT_LE(q.p95, 0.026);
 }
 
 // Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
 // into the next through the light's first two moments, scatter as the true phase function does:
-// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.8e-3,
-// p95 2.0e-2 (max 5.0e-2, twilight); with the intermediate orders scattered isotropically
-// (Hillaire 2020) 2.7e-3 and 2.6e-2.
+// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.7e-3,
+// p95 1.4e-2 (max 4.9e-2, twilight); 1.8e-3 and 2.0e-2 with order 1's light on the gather's
+// directions, 2.7e-3 and 2.6e-2 with the intermediate orders scattered isotropically too
+// (Hillaire 2020).
 TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   AtmosphereParams p = preset("earth");
   p.mie.reset();
   p.ozone.reset();
   const Quantiles q = fast_against_exact(p, "rayleigh only");
-  EXPECT_LE(q.p50, 0.0022);
-  EXPECT_LE(q.p95, 0.022);
+  EXPECT_LE(q.p50, 0.0019);
+  EXPECT_LE(q.p95, 0.016);
 }
 
 // The energy-conservation scene of test_monte_carlo.cpp: a 1e9 m planet (plane-parallel in
@@ -404,3 +415,44 @@ TEST(LongMultipleScattering, OrderTwoAgainstDirectQuadrature) {
   }
 }
 #endif
+
+// The fast mode's order 1 light (the transfer's order 2 Psi and all that follows from it) on its
+// grid, 16 + 8 zenith nodes x 8 azimuths with Mie's peak on 96, against 24 + 24 x 48: Psi over
+// the transfer table measures p95 5.4e-3 (earth) and 1.9e-2 (mars), p99 2.4e-2 and 4.7e-2; on
+// the later orders' 8 + 8 x 6 it measured 9.6e-2 and 0.19 (0.30 on mars with Mie's product on
+// the 6 azimuths themselves). Relative to max(Psi, 1e-4 of the channel's brightest texel).
+TEST(TransferTable, OrderOneLightConvergedOnItsGrid) {
+  for (const char* name : {"earth", "mars"}) {
+    AtmosphereParams p = preset(name);
+    p.scene.multiple_scattering = MultipleScattering::none;
+    const LutSet base = bake(p);
+    const SunAngleTable fine = detail::bake_multiple_transfer(base, 32, 32, {}, {24, 24, 48});
+    auto quantiles = [&](const SunAngleTable& t) {
+      const int nq = t.quantities();
+      const size_t count = t.texels().size() / (size_t(nq) * 3);
+      double brightest[3] = {0.0, 0.0, 0.0};
+      for (size_t i = 0; i < count; ++i)
+        for (int c = 0; c < 3; ++c) brightest[c] = std::max(brightest[c], double(fine.texels()[i * nq * 3 + c]));
+      std::vector<double> errors;
+      for (size_t i = 0; i < count; ++i) {
+        double e = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          const double a = fine.texels()[i * nq * 3 + c], b = t.texels()[i * nq * 3 + c];
+          e = std::max(e, std::abs(b - a) / std::max(a, 1e-4 * brightest[c]));
+        }
+        errors.push_back(e);
+      }
+      std::sort(errors.begin(), errors.end());
+      const double n = static_cast<double>(errors.size());
+      return std::pair{errors[size_t(0.95 * n)], errors[size_t(0.99 * n)]};
+    };
+    const auto [p95, p99] = quantiles(detail::bake_multiple_transfer(base, 32, 32, {}));
+    const auto [coarse_p95, coarse_p99] = quantiles(detail::bake_multiple_transfer(base, 32, 32, {}, {8, 8, 6}));
+    std::printf("%s: transfer Psi against 24 + 24 x 48: p95 %.2e p99 %.2e (8 + 8 x 6: %.2e, %.2e)\n", name, p95, p99,
+                coarse_p95, coarse_p99);
+    const bool earth = std::string(name) == "earth";
+    EXPECT_LE(p95, earth ? 0.006 : 0.021) << name;
+    EXPECT_LE(p99, earth ? 0.026 : 0.05) << name;
+    EXPECT_GT(coarse_p95, 4.0 * p95) << name;
+  }
+}

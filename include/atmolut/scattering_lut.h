@@ -118,11 +118,21 @@ inline void transfer_weights(double w_z, double w_h, double (&weights)[kTransfer
 inline constexpr double kTransferIsotropicMeans[kTransferQuantities] = {1.0, 0.5, 0.5, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
 inline constexpr const char* kTransferMomentNames[5] = {"transfer_up", "transfer_sunward", "transfer_zz",
                                                         "transfer_hh", "transfer_zh"};
+// A transfer table may hold as many quantities again (kTransferQuantitiesWithPeak): the same six
+// of order 1's Mie light alone, which is peaked about the sun, too sharply for an l <= 2 shape
+// (mars's dust, g = 0.85: the l <= 2 sum of its phase scatters none of it sideways). The last
+// Mie scattering takes that part through the Mie-by-Mie kernel instead (transfer_source).
+inline constexpr int kTransferQuantitiesWithPeak = 2 * kTransferQuantities;
+inline constexpr const char* kTransferPeakNames[kTransferQuantities] = {
+    "transfer_mie", "transfer_mie_up", "transfer_mie_sunward", "transfer_mie_zz", "transfer_mie_hh", "transfer_mie_zh"};
 // The shape relative to Psi, per channel c (index k * 3 + c): k = 0, 1 the first moment
 // <L w> / Psi along z and h; k = 2, 3, 4 the traceless second moment <L w w^T> / Psi - I / 3 as
-// zz, hh and zh (yy = -zz - hh).
+// zz, hh and zh (yy = -zz - hh). mie_peak: order 1's Mie light's part of Psi (0 where the
+// table does not hold it), and peak_v that light's own shape, laid out as v.
 struct LightShape {
   float v[15] = {};
+  float mie_peak[3] = {};
+  float peak_v[15] = {};
 };
 
 // RGB over (r, mu_s), width = mu_s texels, height = r texels (parametrization.h: rho-uniform in r
@@ -132,9 +142,9 @@ struct LightShape {
 class SunAngleTable {
  public:
   SunAngleTable() = default;
-  // texels: (((r_i * mu_s_texels + mu_s_i) * quantities + q) * 3 + c). quantities is 1, or
-  // kTransferQuantities for a multiple_transfer table with the light's shape. Throws Error if
-  // the sizes do not match.
+  // texels: (((r_i * mu_s_texels + mu_s_i) * quantities + q) * 3 + c). quantities is 1, or for
+  // a multiple_transfer table kTransferQuantities (the light's shape) or
+  // kTransferQuantitiesWithPeak (and order 1's Mie part). Throws Error if the sizes do not match.
   SunAngleTable(SunAngleTableKind kind, double bottom_radius, double top_radius, double mu_s_min, int mu_s_texels,
                 int r_texels, std::vector<float> texels, int quantities = 1);
 
@@ -146,7 +156,8 @@ class SunAngleTable {
   int r_texels() const { return r_texels_; }
   const std::vector<float>& texels() const { return texels_; }
   int quantities() const { return quantities_; }
-  bool has_shape() const { return quantities_ == kTransferQuantities; }
+  bool has_shape() const { return quantities_ >= kTransferQuantities; }
+  bool has_mie_peak() const { return quantities_ == kTransferQuantitiesWithPeak; }
 
   // Bilinear lookup (in log space) of the first quantity, clamped to the table's edges; but below
   // a multiple_transfer table's lowest sun the light falls on log-linearly at the slope of its
@@ -169,7 +180,8 @@ class SunAngleTable {
   int mu_s_texels_ = 0, r_texels_ = 0, quantities_ = 1;
   std::vector<float> texels_;
   // Per texel, what a lookup blends: the first quantity's log (floored at 1e-12 of its
-  // channel's maximum), padded to 4 floats, then with a shape its LightShape, padded to 16.
+  // channel's maximum), padded to 4 floats, then with a shape its LightShape's moments, padded
+  // to 16, then with the Mie peak its ratio to Psi, padded to 4.
   std::vector<float> blend_texels_;
   int blend_stride_ = 4;
 };
