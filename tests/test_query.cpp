@@ -1,10 +1,14 @@
 // `atmolut query`: CSV in, CSV out, and a message naming the line for every malformed input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
+#include <string>
 
 #include <atmolut/error.h>
+#include <atmolut/exr.h>
 
+#include "commands.h"
 #include "query.h"
 
 using namespace atmolut;
@@ -202,4 +206,41 @@ TEST(Query, ReferenceMultipleIsMonteCarloWithStandardErrors) {
   EXPECT_EQ(run(csv, o), out);
   o.seed = 2;
   EXPECT_NE(run(csv, o), out);
+}
+
+// `atmolut bake`: the line it prints and the manifest's times. The whole bake's time is the
+// line's; the manifest gives each table its own stage's time (the optical-depth table once
+// carried the whole bake's).
+TEST(Bake, ManifestTimesEachStageAndTheLineTheWhole) {
+  AtmosphereParams p = preset("earth");
+  p.luts.transmittance_mu = 64;
+  p.luts.transmittance_r = 32;
+  p.luts.scattering_nu = 2;
+  p.luts.scattering_mu_s = 4;
+  p.luts.scattering_mu = 16;
+  p.luts.scattering_r = 4;
+  p.luts.irradiance_mu_s = 8;
+  p.luts.irradiance_r = 4;
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "atmolut_cli_bake";
+  std::filesystem::remove_all(dir);
+  cli::BakeCommandOptions o;
+  o.out_dir = dir.string();
+  o.threads = 1;
+  o.check_rays = 50;
+  std::ostringstream out;
+  cli::run_bake(p, o, out);
+  const std::string line = out.str();
+  ASSERT_EQ(line.rfind("baked " + dir.string() + " in ", 0), 0u) << line;
+  const double total = std::stod(line.substr(line.find(" in ") + 4));
+  EXPECT_NE(line.find("multiple scattering fast"), std::string::npos) << line;
+  EXPECT_NE(line.find("transmittance error on 50 rays"), std::string::npos) << line;
+
+  const LutSet loaded = load_lut_set(dir.string());
+  const BakeRecord& rec = loaded.record();
+  const double stages = rec.optical_depth_seconds + rec.single_seconds + rec.multiple_seconds + rec.irradiance_seconds;
+  EXPECT_GT(rec.single_seconds, 0.0);
+  EXPECT_GT(rec.multiple_seconds, 0.0);
+  // The stages run one after another inside the whole (the line rounds to 10 ms).
+  EXPECT_LE(stages, total + 0.005) << line;
+  std::filesystem::remove_all(dir);
 }

@@ -5,8 +5,19 @@
 #include <string>
 
 #include <atmolut/params.h>
+#include <atmolut/bake.h>
 
 namespace atmolut::cli {
+
+struct BakeCommandOptions {
+  std::string out_dir;
+  int threads = 0;         // 0: all cores
+  int check_rays = 2000;   // rays of the transmittance self-check (0: none)
+  ProgressCallback progress;
+};
+// Bakes, writes the set (tables and manifest) and prints one line: the whole bake's time and
+// each stage's.
+void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options, std::ostream& out);
 
 struct RenderOptions {
   std::string out_path = "sky.png";

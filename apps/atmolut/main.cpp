@@ -114,37 +114,12 @@ int main(int argc, char** argv) {
   try {
     if (*bake_cmd) {
       const AtmosphereParams params = bake_src.load();
-      const auto t0 = std::chrono::steady_clock::now();
-      const LutSet luts = bake(params, BakeOptions{bake_threads, stderr_progress()});
-      BakeReport report;
-      report.optical_depth_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (bake_check_rays > 0) {
-        const ErrorSummary e = measure_transmittance_error(luts, optical_depth_test_rays(params, bake_check_rays, 1));
-        report.transmittance_error_p50 = e.p50;
-        report.transmittance_error_p99 = e.p99;
-        report.transmittance_error_max = e.max;
-        report.error_rays = static_cast<int>(e.count);
-      }
-      write_lut_set(luts, bake_out, report);
-      const BakeRecord& rec = luts.record();
-      std::printf("baked %s in %.2f s: optical depth %d x %d (%zu channels) %.2f s", bake_out.c_str(),
-                  report.optical_depth_bake_seconds, params.luts.transmittance_mu, params.luts.transmittance_r,
-                  luts.optical_depth().channels().size(), rec.optical_depth_seconds);
-      if (luts.scattering()) {
-        const ScatteringSizes& z = luts.scattering()->sizes();
-        std::printf("; scattering %dx%dx%dx%d (nu, mu_s, mu, r) %.2f s; multiple scattering %s", z.nu, z.mu_s, z.mu, z.r,
-                    rec.single_seconds, rec.multiple_scattering.c_str());
-        if (rec.multiple_scattering == "exact") std::printf(" (%d orders)", rec.orders);
-        if (luts.multiple()) {
-          const ScatteringSizes& m = luts.multiple()->sizes();
-          std::printf(", table %dx%dx%dx%d", m.nu, m.mu_s, m.mu, m.r);
-        }
-        std::printf(" %.2f s; irradiance %.2f s", rec.multiple_seconds, rec.irradiance_seconds);
-      }
-      if (report.error_rays > 0)
-        std::printf("; transmittance error on %d rays: p50 %.2e p99 %.2e max %.2e", report.error_rays,
-                    report.transmittance_error_p50, report.transmittance_error_p99, report.transmittance_error_max);
-      std::printf("\n");
+      cli::BakeCommandOptions b;
+      b.out_dir = bake_out;
+      b.threads = bake_threads;
+      b.check_rays = bake_check_rays;
+      b.progress = stderr_progress();
+      cli::run_bake(params, b, std::cout);
     } else if (*query_cmd) {
       cli::QueryOptions q;
       q.params = query_src.load();
