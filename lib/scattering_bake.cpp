@@ -1300,10 +1300,16 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
               else j += sigma_m * peaked_mean * view_mie(nu_v);
             }
           }
+          // Stored per unit scattering coefficient (J / sigma_s, and the kernel-free part per
+          // unit of Mie's), which the ray integral multiplies back at each node's own altitude:
+          // J itself falls exponentially with altitude, quadratically in the table's rho axis,
+          // so its blend between r texels came out low (earth's Mie: by up to 1.3 %).
           float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
-          for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0));
+          const Rgb sigma = sigma_r + sigma_m;
+          for (int c = 0; c < 3; ++c) out[c] = sigma[c] > 0.0 ? static_cast<float>(std::max(j[c], 0.0) / sigma[c]) : 0.0f;
           if (keep_kernel_free)
-            for (int c = 0; c < 3; ++c) out[3 + c] = static_cast<float>(std::max(j_free[c], 0.0));
+            for (int c = 0; c < 3; ++c)
+              out[3 + c] = sigma_m[c] > 0.0 ? static_cast<float>(std::max(j_free[c], 0.0) / sigma_m[c]) : 0.0f;
         }
       }
     });
@@ -1344,6 +1350,13 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       std::vector<ScatteringLut::RayWeights> at_node(cached.size());
       for (size_t k = 0; k < cached.size(); ++k)
         at_node[k] = density_table.ray_weights(cached[k].r_t, mu_at(row.r, row.mu, cached[k].t, cached[k].r_t), row.hits_ground);
+      // The density's scattering coefficients back at each node (see the density's texels).
+      std::vector<Rgb> node_scale[2];
+      for (size_t i = 0; i < nq_order; ++i)
+        for (const CachedNode& node : cached) {
+          const Rgb sigma = i == 0 ? node.scattering : p.mie->scattering * node.densities[ComponentId::mie];
+          node_scale[i].push_back(sigma * node.to_start * node.weight);
+        }
       for (int nu_i = 0; nu_i < sizes.nu; ++nu_i) {
         for (int mu_s_i = 0; mu_s_i < sizes.mu_s; ++mu_s_i) {
           const double mu_s = table_mu_s(domain, sizes, mu_s_i);
@@ -1353,7 +1366,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
             const CachedNode& node = cached[k];
             Rgb q[2];
             density_table.lookup(at_node[k], mu_s_at(row.r, mu_s, nu, node.t, node.r_t), nu, q);
-            for (size_t i = 0; i < nq_order; ++i) l[i] += q[i] * node.to_start * node.weight;
+            for (size_t i = 0; i < nq_order; ++i) l[i] += q[i] * node_scale[i][k];
           }
           float* out = &order[(size_t(y) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
           for (size_t i = 0; i < nq_order; ++i)

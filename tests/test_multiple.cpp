@@ -145,21 +145,25 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 2.4e-2 max 4.7e-2 (4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
+// earth exact p95 2.3e-2 max 4.8e-2 (2.4e-2 and 4.7e-2 before the orders' density was kept per
+// unit scattering coefficient; 4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
 // folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 5.03e-2 max 0.172 (5.05e-2
 // and 0.186 before order 1's light had its own grid and Mie peak; 6.3e-2
 // and 0.232 with isotropic intermediate orders, each order reflecting its own light on the
 // ground and the transfer's suns over [-1, 1]; 8.1e-2 and
 // 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
 // scattering and order 1's light taken isotropic too, 0.18 and 0.58 with Hillaire's geometric
-// series besides); mars exact p95 2.8e-2 max 6.9e-2 (4.3e-2 and 7.7e-2
+// series besides); mars exact p95 3.0e-2 max 7.1e-2 (2.8e-2 and 6.9e-2 before the density per
+// unit scattering coefficient, within this noise: on 8 views against 0.2-0.4 % runs it took the
+// mean error from 0.96 % to 0.68 %, the largest from 2.5 % to 1.8 %; 4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
 // 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.227 max 0.527
 // (0.294 and 0.666 before order 1's Mie peak was kept apart and its light got its own grid;
 // 0.310 and 0.733 before that stop's three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
-// issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs measure earth exact p95 0.96-0.98 %,
-// max 1.65-1.9 % (met); mars p95 1.7 %, max 2.2 % (not met); fast (target 5 % p95) earth p95
+// issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs (before the density per unit
+// scattering coefficient) measure earth exact p95 0.96-0.98 %, max 1.65-1.9 % (met); mars p95
+// 1.7 %, max 2.2 % (not met); fast (target 5 % p95) earth p95
 // 3.1 %, max 17.2 % (0.5 % Monte Carlo), mars 24 % and 50 % (1 %): its orders scatter the light
 // to l = 2 only (order 1's Mie peak apart), too little for the forward peak of the later orders
 // in mars's dust and in twilight.
@@ -177,7 +181,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
 // max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
 // itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
-// views): fast p95 3.8 %, max 4.0 %, against exact's 2.9 % and 3.6 %: within the Monte Carlo's
+// views): fast p95 3.8 %, max 4.0 %, against exact's 3.0 % and 3.6 %: within the Monte Carlo's
 // noise (3.3 % and 3.6 % with order 1's light on the gather's 8 + 8 x 6 directions, which its
 // own grid test finds 10 % off on earth; 3.8 % and 4.5 % while each order reflected its own
 // light on the ground, leaving the single-scattered sky's reflection out, and the transfer's
@@ -222,7 +226,8 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
-// 1.6e-3, p95 2.5e-2 (max 7.4e-2, deep twilight; 1.8e-3 and 1.9e-2 with order 1's light on the
+// 1.8e-3, p95 2.4e-2 (max 7.6e-2, deep twilight; 1.6e-3 and 2.5e-2 before the orders' density
+// was kept per unit scattering coefficient; 1.8e-3 and 1.9e-2 with order 1's light on the
 // gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
 // views); 4.2e-2 and 0.158 when each order reflected its own light on the ground, which left
 // the single-scattered sky's reflection out.
@@ -230,7 +235,7 @@ TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
   const Quantiles q = fast_against_exact(p, "bright ground");
-  EXPECT_LE(q.p50, 0.0018);
+  EXPECT_LE(q.p50, 0.002);
   EXPECT_LE(q.p95, 0.026);
 }
 
@@ -246,6 +251,33 @@ TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   p.ozone.reset();
   const Quantiles q = fast_against_exact(p, "rayleigh only");
   EXPECT_LE(q.p50, 0.0019);
+  EXPECT_LE(q.p95, 0.016);
+}
+
+// The orders' density on half the radii (16 instead of 32: the orders' grid follows the stored
+// table's r axis, here 4 against 8 texels), earth with 2 orders, its light of order 2 on the 72
+// views (the difference of the sky with and without multiple scattering): the density is kept
+// per unit scattering coefficient, whose blend across radii has no bias, where the density
+// itself falls exponentially with altitude, quadratically along the rho axis, and its blend came
+// out low. Measured p50 1.0e-3, p95 1.5e-2 (max 2.4e-2); blending the density itself 5.2e-3 and
+// 2.2e-2, max 2.8e-2 (mars, another quantile: p50 2.3e-3 and 5.0e-3, max 2.2e-2 and 3.9e-2).
+TEST(OrdersOfScattering, DensityBlendsAcrossRadiiWithoutBias) {
+  AtmosphereParams p = with_mode(preset("earth"), MultipleScattering::exact, 2);
+  std::vector<std::vector<RadianceTransmittance>> order2(2);
+  for (int k = 0; k < 2; ++k) {
+    AtmosphereParams q = p;
+    q.luts.scattering_r = k == 0 ? 4 : 8;
+    const LutSet luts = bake(q);
+    for (const ViewAngles& view : multiple_scattering_test_views(p)) {
+      const AirSegment seg = clip_to_atmosphere(view.ray(p), glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+      RadianceTransmittance all = luts.radiance_along(seg, true);
+      all.radiance -= luts.radiance_along(seg, false).radiance;
+      order2[k].push_back(all);
+    }
+  }
+  const Quantiles q = quantiles_of(compare_radiance(order2[0], order2[1]).per_row);
+  std::printf("order 2 on 16 against 32 radii: p50 %.3e p95 %.3e max %.3e\n", q.p50, q.p95, q.max);
+  EXPECT_LE(q.p50, 0.002);
   EXPECT_LE(q.p95, 0.016);
 }
 
