@@ -66,7 +66,8 @@ constexpr const char* kScatteringParametrization =
     "mu_s Bruneton 2017 with mu_s_min; nu as the azimuth, x = (1 - cos phi) / 2; texel-centre rule; texels hold "
     "light / (1 - exp(-8 d / (R_t - R_g))), d the ray's length; blended in log space (see parametrization.h)";
 constexpr const char* kSunAngleParametrization =
-    "x_r = rho / H over the shell, affine mu_s over [mu_s_min, 1], texel-centre rule; blended in log space";
+    "x_r = rho / H over the shell, x_mu_s affine in mu_s / (1 + |mu_s|) over [mu_s_min, 1], texel-centre rule; blended in "
+    "log space";
 constexpr const char* kScatteringLayout =
     "x = nu_i * N_mu_s + mu_s_i (width nu * mu_s), y = r_i * N_mu + mu_i (height r * mu); scanline 0 = y 0";
 constexpr const char* kSunAngleLayout = "x = mu_s_i (width), y = r_i (height); scanline 0 = r texel 0";

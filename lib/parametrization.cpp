@@ -195,8 +195,32 @@ double ray_length_factor(double bottom_radius, double top_radius, double d) {
   return -std::expm1(-std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius));
 }
 
+namespace {
+// s = mu_s / (1 + |mu_s|), ds/dmu_s = 1 / (1 + |mu_s|)^2: texels 4 times denser at the horizon
+// than at the zenith, for one division (the fast bake looks the transfer table up some 40
+// million times). Against mu_s itself: the ground's irradiance with the sun 3 degrees down
+// 3.3 % -> 1.7 % low. asinh(4 mu_s), as dense and straighter through the twilight, gave 1.1 %
+// but cost the fast bake 0.3-0.5 s (std::asinh, or a log and a square root); mu_s / sqrt(1 +
+// 1.52 mu_s^2), as dense at the zenith but less at the horizon, 2.0 %.
+double sun_angle_s(double mu_s) { return mu_s / (1.0 + std::abs(mu_s)); }
+double sun_angle_mu_s_of_s(double s) { return s / (1.0 - std::abs(s)); }
+}  // namespace
+
+SunAngleMuSAxis sun_angle_mu_s_axis(double mu_s_min) {
+  const double lo = sun_angle_s(mu_s_min);
+  return {lo, 1.0 / (sun_angle_s(1.0) - lo)};
+}
+double SunAngleMuSAxis::x(double mu_s) const { return (sun_angle_s(std::clamp(mu_s, -1.0, 1.0)) - s_min) * per_s; }
+
+double sun_angle_x_mu_s(double mu_s_min, double mu_s) { return sun_angle_mu_s_axis(mu_s_min).x(mu_s); }
+
+double sun_angle_mu_s_from_x(double mu_s_min, double x) {
+  const double lo = sun_angle_s(mu_s_min);
+  return clamp_cosine(sun_angle_mu_s_of_s(lo + std::clamp(x, 0.0, 1.0) * (sun_angle_s(1.0) - lo)));
+}
+
 double sun_angle_mu_s_index(double mu_s_min, double mu_s, int mu_s_texels) {
-  return std::clamp((mu_s - mu_s_min) / (1.0 - mu_s_min), 0.0, 1.0) * (mu_s_texels - 1);
+  return std::clamp(sun_angle_x_mu_s(mu_s_min, mu_s), 0.0, 1.0) * (mu_s_texels - 1);
 }
 double sun_angle_r_index(double bottom_radius, double top_radius, double r, int r_texels) {
   const double H = shell_h(bottom_radius, top_radius);
@@ -213,7 +237,7 @@ void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double
   const double x_r = std::clamp(index.y / (r_texels - 1), 0.0, 1.0);
   const double rho = x_r * shell_h(bottom_radius, top_radius);
   r = clamp_radius(std::sqrt(rho * rho + bottom_radius * bottom_radius), bottom_radius, top_radius);
-  mu_s = clamp_cosine(mu_s_min + x_mu_s * (1.0 - mu_s_min));
+  mu_s = sun_angle_mu_s_from_x(mu_s_min, x_mu_s);
 }
 
 }  // namespace atmolut

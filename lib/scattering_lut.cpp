@@ -198,7 +198,8 @@ void blend_vectors(const float* texels, const size_t (&corner)[4], int stride, c
 }  // namespace
 
 Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shape) const {
-  const AxisWeight wx = axis_weight(sun_angle_mu_s_index(mu_s_min_, mu_s, mu_s_texels_), 0, mu_s_texels_ - 1);
+  const double x_mu_s = mu_s_axis_.x(mu_s);
+  const AxisWeight wx = axis_weight(x_mu_s * (mu_s_texels_ - 1), 0, mu_s_texels_ - 1);
   const float fx = static_cast<float>(wx.w);
   const float w[4] = {(1.0f - fx) * (1.0f - wy.w), fx * (1.0f - wy.w), (1.0f - fx) * wy.w, fx * wy.w};
   const size_t corner[4] = {size_t(wy.i0) * mu_s_texels_ + wx.i0, size_t(wy.i0) * mu_s_texels_ + wx.i1,
@@ -224,7 +225,7 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shap
   // shadow) the light keeps falling as it does between the first two texels, log-linearly,
   // where the edge texel held would light a night sky at about 1e-6 of the day's.
   if (kind_ == SunAngleTableKind::multiple_transfer && mu_s < mu_s_min_) {
-    const float below = static_cast<float>((mu_s - mu_s_min_) / (1.0 - mu_s_min_) * (mu_s_texels_ - 1));  // < 0, in texels
+    const float below = static_cast<float>(x_mu_s * (mu_s_texels_ - 1));  // < 0, in texels
     const float* t = blend_texels_.data();
     const size_t s = size_t(blend_stride_), c00 = corner[0] * s, c01 = (corner[0] + 1) * s, c10 = corner[2] * s,
                  c11 = (corner[2] + 1) * s;
@@ -245,6 +246,7 @@ SunAngleTable::SunAngleTable(SunAngleTableKind kind, double bottom_radius, doubl
       bottom_radius_(bottom_radius),
       top_radius_(top_radius),
       mu_s_min_(mu_s_min),
+      mu_s_axis_(sun_angle_mu_s_axis(mu_s_min)),
       mu_s_texels_(mu_s_texels),
       r_texels_(r_texels),
       quantities_(quantities),

@@ -344,7 +344,7 @@ TEST_F(ExrTest, DescribeBaked) {
   write_lut_set(earth_set(), d.string(), report);
   const std::string hash = params_hash_hex(earth_set().params());
   const std::string text = describe_baked(d.string());
-  EXPECT_CONTAINS(text, "format version: 1");
+  EXPECT_CONTAINS(text, "format version: " + std::to_string(kFileFormatVersion));
   EXPECT_CONTAINS(text, hash);
   EXPECT_CONTAINS(text, "matches");
   EXPECT_CONTAINS(text, "optical_depth.exr");
@@ -358,7 +358,7 @@ TEST_F(ExrTest, DescribeBaked) {
 
   const std::string file_text = describe_baked((d / kOpticalDepthFile).string());
   EXPECT_CONTAINS(file_text, "kind: optical_depth");
-  EXPECT_CONTAINS(file_text, "format version: 1");
+  EXPECT_CONTAINS(file_text, "format version: " + std::to_string(kFileFormatVersion));
   EXPECT_CONTAINS(file_text, "axes: mu=32,r=16");
   EXPECT_CONTAINS(file_text, "size: 32 x 16");
   EXPECT_CONTAINS(file_text, "ozone.column");
@@ -1248,7 +1248,9 @@ TEST_F(InScatterExrTest, ManifestDescribesEveryTable) {
   const json& irr = m["luts"][2];
   EXPECT_EQ(irr["kind"], "irradiance");
   EXPECT_EQ(irr["file"], kIrradianceFile);
-  EXPECT_EQ(irr["parametrization"], "x_r = rho / H over the shell, affine mu_s over [mu_s_min, 1], texel-centre rule; blended in log space");
+  EXPECT_EQ(irr["parametrization"],
+            "x_r = rho / H over the shell, x_mu_s affine in mu_s / (1 + |mu_s|) over [mu_s_min, 1], texel-centre rule; blended in "
+            "log space");
   EXPECT_EQ(irr["axes"], json({{"mu_s", 8}, {"r", 4}}));
   EXPECT_EQ(irr["channels"][1]["name"], "irradiance.G");
   EXPECT_EQ(irr["channels"][1]["meaning"],

@@ -147,7 +147,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
 // earth exact p95 2.3e-2 max 4.8e-2 (2.4e-2 and 4.7e-2 before the orders' density was kept per
 // unit scattering coefficient; 4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 5.03e-2 max 0.172 (5.05e-2
+// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 4.36e-2 max 0.173 (5.03e-2
+// and 0.172 with the transfer table's suns affine in mu_s; 5.05e-2
 // and 0.186 before order 1's light had its own grid and Mie peak; 6.3e-2
 // and 0.232 with isotropic intermediate orders, each order reflecting its own light on the
 // ground and the transfer's suns over [-1, 1]; 8.1e-2 and
@@ -158,8 +159,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // mean error from 0.96 % to 0.68 %, the largest from 2.5 % to 1.8 %; 4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
 // nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.227 max 0.527
-// (0.294 and 0.666 before order 1's Mie peak was kept apart and its light got its own grid;
+// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.228 max 0.505
+// (0.227 and 0.527 with the suns affine in mu_s; 0.294 and 0.666 before order 1's Mie peak was kept apart and its light got its own grid;
 // 0.310 and 0.733 before that stop's three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
 // issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs (before the density per unit
 // scattering coefficient) measure earth exact p95 0.96-0.98 %, max 1.65-1.9 % (met); mars p95
@@ -168,7 +169,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // to l = 2 only (order 1's Mie peak apart), too little for the forward peak of the later orders
 // in mars's dust and in twilight.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.053, 0.18}, Bounds{"mars", 0.031, 0.074, 0.235, 0.55}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.046, 0.18}, Bounds{"mars", 0.031, 0.074, 0.235, 0.53}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
@@ -181,8 +182,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
 // max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
 // itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
-// views): fast p95 3.8 %, max 4.0 %, against exact's 3.0 % and 3.6 %: within the Monte Carlo's
-// noise (3.3 % and 3.6 % with order 1's light on the gather's 8 + 8 x 6 directions, which its
+// views): fast p95 3.6 %, max 3.8 %, against exact's 3.0 % and 3.6 %: within the Monte Carlo's
+// noise (3.8 % and 4.0 % with the transfer table's suns affine in mu_s; 3.3 % and 3.6 % with order 1's light on the gather's 8 + 8 x 6 directions, which its
 // own grid test finds 10 % off on earth; 3.8 % and 4.5 % while each order reflected its own
 // light on the ground, leaving the single-scattered sky's reflection out, and the transfer's
 // suns spanned [-1, 1]; 4.5 % and 6.0 % on 6 + 6 x 8 directions).
@@ -205,8 +206,8 @@ TEST(MultipleScatteringIsotropic, FastModelIsExactButForItsGrids) {
   std::printf("isotropic: %zu views, Monte Carlo standard error <= %.3f\n", ref.views.size(), ref.worst_relative_error);
   std::printf("isotropic: fast p50 %.3e p95 %.3e max %.3e; exact p50 %.3e p95 %.3e max %.3e\n", f.p50, f.p95, f.max,
               e.p50, e.p95, e.max);
-  EXPECT_LE(f.p95, 0.039);
-  EXPECT_LE(f.max, 0.041);
+  EXPECT_LE(f.p95, 0.038);
+  EXPECT_LE(f.max, 0.039);
   EXPECT_LE(e.max, 0.042);
 }
 
@@ -226,7 +227,8 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
-// 1.8e-3, p95 2.4e-2 (max 7.6e-2, deep twilight; 1.6e-3 and 2.5e-2 before the orders' density
+// 1.5e-3, p95 1.7e-2 (max 4.0e-2, deep twilight; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
+// table's suns affine in mu_s; 1.6e-3 and 2.5e-2 before the orders' density
 // was kept per unit scattering coefficient; 1.8e-3 and 1.9e-2 with order 1's light on the
 // gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
 // views); 4.2e-2 and 0.158 when each order reflected its own light on the ground, which left
@@ -235,14 +237,15 @@ TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
   const Quantiles q = fast_against_exact(p, "bright ground");
-  EXPECT_LE(q.p50, 0.002);
-  EXPECT_LE(q.p95, 0.026);
+  EXPECT_LE(q.p50, 0.0017);
+  EXPECT_LE(q.p95, 0.018);
 }
 
 // Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
 // into the next through the light's first two moments, scatter as the true phase function does:
-// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.7e-3,
-// p95 1.4e-2 (max 4.9e-2, twilight); 1.8e-3 and 2.0e-2 with order 1's light on the gather's
+// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.5e-3,
+// p95 9.5e-3 (max 3.9e-2, twilight; 1.7e-3 and 1.5e-2 with the transfer table's suns affine in
+// mu_s); 1.8e-3 and 2.0e-2 with order 1's light on the gather's
 // directions, 2.7e-3 and 2.6e-2 with the intermediate orders scattered isotropically too
 // (Hillaire 2020).
 TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
@@ -250,8 +253,8 @@ TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   p.mie.reset();
   p.ozone.reset();
   const Quantiles q = fast_against_exact(p, "rayleigh only");
-  EXPECT_LE(q.p50, 0.0019);
-  EXPECT_LE(q.p95, 0.016);
+  EXPECT_LE(q.p50, 0.0016);
+  EXPECT_LE(q.p95, 0.0105);
 }
 
 // The orders' density on half the radii (16 instead of 32: the orders' grid follows the stored
@@ -450,9 +453,11 @@ TEST(LongMultipleScattering, OrderTwoAgainstDirectQuadrature) {
 
 // The fast mode's order 1 light (the transfer's order 2 Psi and all that follows from it) on its
 // grid, 16 + 8 zenith nodes x 8 azimuths with Mie's peak on 96, against 24 + 24 x 48: Psi over
-// the transfer table measures p95 5.4e-3 (earth) and 1.9e-2 (mars), p99 2.4e-2 and 4.7e-2; on
-// the later orders' 8 + 8 x 6 it measured 9.6e-2 and 0.19 (0.30 on mars with Mie's product on
-// the 6 azimuths themselves). Relative to max(Psi, 1e-4 of the channel's brightest texel).
+// the transfer table measures p95 9.0e-3 (earth) and 2.3e-2 (mars), p99 2.3e-2 and 4.8e-2 (5.4e-3
+// and 1.9e-2 at p95 with its suns affine in mu_s, which put fewer of its texels in twilight,
+// where the light is hardest to gather); on the later orders' 8 + 8 x 6 it measures 0.12 and 0.21
+// (0.30 on mars with Mie's product on the 6 azimuths themselves). Relative to max(Psi, 1e-4 of
+// the channel's brightest texel).
 TEST(TransferTable, OrderOneLightConvergedOnItsGrid) {
   for (const char* name : {"earth", "mars"}) {
     AtmosphereParams p = preset(name);
@@ -483,7 +488,7 @@ TEST(TransferTable, OrderOneLightConvergedOnItsGrid) {
     std::printf("%s: transfer Psi against 24 + 24 x 48: p95 %.2e p99 %.2e (8 + 8 x 6: %.2e, %.2e)\n", name, p95, p99,
                 coarse_p95, coarse_p99);
     const bool earth = std::string(name) == "earth";
-    EXPECT_LE(p95, earth ? 0.006 : 0.021) << name;
+    EXPECT_LE(p95, earth ? 0.0095 : 0.026) << name;
     EXPECT_LE(p99, earth ? 0.026 : 0.05) << name;
     EXPECT_GT(coarse_p95, 4.0 * p95) << name;
   }

@@ -231,8 +231,12 @@ TEST(SkyIrradiance, LutAgainstReference) {
       for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(lut[c] - ref[c]) / std::max(ref[c], 1e-3 * scale[c]));
       std::printf("sky irradiance alt %.0f sun %.0f: lut %.4e ref %.4e (blue) error %.3e\n", alt, sun_deg, lut[2], ref[2], err);
       errors.push_back(err);
-      // Measured: sun up to 80 degrees at most 1.3e-2; 89-93 degrees (twilight) 2.0e-2 to 7.6e-2.
-      EXPECT_LE(err, sun_deg <= 80.0 ? 1.5e-2 : 8e-2) << "alt " << alt << " sun " << sun_deg;
+      // Measured: sun up to 80 degrees at most 1.2e-2; 89-93 degrees (twilight) 7.7e-3 to 4.2e-2
+      // (2.0e-2 to 7.6e-2 with the table's suns affine in mu_s; 256 such texels give 1.8e-3 at
+      // the ground with the sun 3 degrees down, 64 r texels 4e-4 at 20 km with the sun overhead:
+      // what is left is the table's interpolation, the LUT's sky integrated finely is within
+      // 1e-5 of the reference's).
+      EXPECT_LE(err, sun_deg <= 80.0 ? 1.3e-2 : 4.5e-2) << "alt " << alt << " sun " << sun_deg;
     }
   const ErrorSummary e = summarize_errors(errors);
   std::printf("sky irradiance: p50 %.3e max %.3e\n", e.p50, e.max);

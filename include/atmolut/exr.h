@@ -18,7 +18,8 @@
 
 namespace atmolut {
 
-inline constexpr int kFileFormatVersion = 1;
+// 2: the sun-angle tables' mu_s axis affine in mu_s / (1 + |mu_s|) (1: affine in mu_s).
+inline constexpr int kFileFormatVersion = 2;
 
 // What a bake measured, recorded in the manifest.
 struct BakeReport {

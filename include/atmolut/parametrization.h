@@ -108,8 +108,20 @@ double ray_length_factor(double bottom_radius, double top_radius, double d);
 
 // ---- The 2D tables over (r, mu_s) (irradiance, multiple_transfer): x_r = rho / H over the shell
 // (dense near the ground, where the Mie haze makes the light change within a kilometre; affine
-// in r was 9 % off at 2 km), affine in mu_s over [mu_s_min, 1]; blended in log space like the 4D
-// table. Returns texel-index positions (x: mu_s axis, y: r axis).
+// in r was 9 % off at 2 km), and x_mu_s affine in s = mu_s / (1 + |mu_s|) over [mu_s_min, 1]:
+// texels 4 times denser at the horizon than at the zenith, where the light falls by decades as the sun
+// sets and changes slowly with a high sun (affine in mu_s, the ground's irradiance with the sun
+// on the horizon was 1.3 % low on 64 texels, 3 degrees below it 3.3 %); blended in log space
+// like the 4D table. Returns texel-index positions (x: mu_s axis, y: r axis).
+// x_mu_s itself, unclamped below mu_s_min (negative there), and its inverse (x clamped to [0, 1]).
+double sun_angle_x_mu_s(double mu_s_min, double mu_s);
+// The same with the table's constants taken once (a table looks up millions of suns).
+struct SunAngleMuSAxis {
+  double s_min = 0.0, per_s = 1.0;  // s(mu_s_min), and 1 / (s(1) - s(mu_s_min))
+  double x(double mu_s) const;      // x_mu_s, unclamped
+};
+SunAngleMuSAxis sun_angle_mu_s_axis(double mu_s_min);
+double sun_angle_mu_s_from_x(double mu_s_min, double x_mu_s);
 // The two axes apart (sun_angle_index is both): texel-index positions along mu_s and along r.
 double sun_angle_mu_s_index(double mu_s_min, double mu_s, int mu_s_texels);
 double sun_angle_r_index(double bottom_radius, double top_radius, double r, int r_texels);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "atmolut/parametrization.h"
+
 #include "atmolut/params.h"
 
 namespace atmolut {
@@ -177,6 +179,7 @@ class SunAngleTable {
  private:
   SunAngleTableKind kind_ = SunAngleTableKind::sky_irradiance;
   double bottom_radius_ = 0.0, top_radius_ = 0.0, mu_s_min_ = -1.0;
+  SunAngleMuSAxis mu_s_axis_ = sun_angle_mu_s_axis(-1.0);
   int mu_s_texels_ = 0, r_texels_ = 0, quantities_ = 1;
   std::vector<float> texels_;
   // Per texel, what a lookup blends: the first quantity's log (floored at 1e-12 of its
