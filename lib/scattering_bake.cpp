@@ -451,25 +451,15 @@ void shape_factors(const float (&gain1)[2], const float (&gain2)[2], float v_z, 
                    const LightShape& shape, float (&f)[2][3], bool without_peak = false) {
   const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
   // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each; v.T.v with T traceless.
-  float m_v[3], t_vv[3];
-  const float* s = shape.v;
+  const auto m_v = [&](const float* s, int ch) { return s[ch] * v_z + s[3 + ch] * v_h; };
+  const auto t_vv = [&](const float* s, int ch) { return s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh; };
   for (int ch = 0; ch < 3; ++ch) {
-    m_v[ch] = s[ch] * v_z + s[3 + ch] * v_h;
-    t_vv[ch] = s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh;
-  }
-  if (without_peak) {
-    const float* q = shape.peak_v;
-    for (int ch = 0; ch < 3; ++ch) {
-      const float rho = shape.mie_peak[ch];
-      m_v[ch] -= rho * (q[ch] * v_z + q[3 + ch] * v_h);
-      t_vv[ch] -= rho * (q[6 + ch] * zz + q[9 + ch] * hh + q[12 + ch] * zh);
-    }
-  }
-  for (int ch = 0; ch < 3; ++ch) {
-    f[0][ch] = std::max(1.0f + gain1[0] * (s[ch] * v_z + s[3 + ch] * v_h) +
-                            gain2[0] * (s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh),
-                        0.0f);
-    f[1][ch] = std::max((without_peak ? 1.0f - shape.mie_peak[ch] : 1.0f) + gain1[1] * m_v[ch] + gain2[1] * t_vv[ch], 0.0f);
+    const float m = m_v(shape.v, ch), t = t_vv(shape.v, ch);
+    f[0][ch] = std::max(1.0f + gain1[0] * m + gain2[0] * t, 0.0f);
+    const float rho = without_peak ? shape.mie_peak[ch] : 0.0f;
+    const float m_rest = without_peak ? m - rho * m_v(shape.peak_v, ch) : m;
+    const float t_rest = without_peak ? t - rho * t_vv(shape.peak_v, ch) : t;
+    f[1][ch] = std::max(1.0f - rho + gain1[1] * m_rest + gain2[1] * t_rest, 0.0f);
   }
 }
 Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu,
@@ -1170,6 +1160,12 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       const Columns dens = densities_at_altitude(p, r - R_g);
       const Rgb sigma_r = p.rayleigh ? p.rayleigh->scattering * dens[ComponentId::rayleigh] : Rgb(0.0);
       const Rgb sigma_m = p.mie ? p.mie->scattering * dens[ComponentId::mie] : Rgb(0.0);
+      // The texels hold the density per unit scattering coefficient (see where they are written).
+      Rgb per_sigma(0.0), per_sigma_m(0.0);
+      for (int c = 0; c < 3; ++c) {
+        if (sigma_r[c] + sigma_m[c] > 0.0) per_sigma[c] = 1.0 / (sigma_r[c] + sigma_m[c]);
+        if (sigma_m[c] > 0.0) per_sigma_m[c] = 1.0 / sigma_m[c];
+      }
       auto unit_vectors = [](const std::vector<Direction>& d, std::vector<double>& x, std::vector<double>& y,
                              std::vector<double>& z) {
         x.resize(d.size());
@@ -1305,11 +1301,9 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
           // J itself falls exponentially with altitude, quadratically in the table's rho axis,
           // so its blend between r texels came out low (earth's Mie: by up to 1.3 %).
           float* out = &density[(size_t(r_i * sizes.mu + mu_i) * width + nu_i * sizes.mu_s + mu_s_i) * 3 * nq_order];
-          const Rgb sigma = sigma_r + sigma_m;
-          for (int c = 0; c < 3; ++c) out[c] = sigma[c] > 0.0 ? static_cast<float>(std::max(j[c], 0.0) / sigma[c]) : 0.0f;
+          for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::max(j[c], 0.0) * per_sigma[c]);
           if (keep_kernel_free)
-            for (int c = 0; c < 3; ++c)
-              out[3 + c] = sigma_m[c] > 0.0 ? static_cast<float>(std::max(j_free[c], 0.0) / sigma_m[c]) : 0.0f;
+            for (int c = 0; c < 3; ++c) out[3 + c] = static_cast<float>(std::max(j_free[c], 0.0) * per_sigma_m[c]);
         }
       }
     });
