@@ -2,6 +2,8 @@
 // report is `atmolut bench`, which also measures the error of each configuration.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <atmolut/atmolut.h>
@@ -57,6 +59,36 @@ static void BM_LutSky(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(luts.radiance_along(segs[k++ % segs.size()]));
 }
 BENCHMARK(BM_LutSky)->Unit(benchmark::kNanosecond);
+
+// A sky pass through LutSet::SkyPass (one camera 1 m up, the sun 45 degrees from the zenith, a
+// 64 x 64 grid over the upper hemisphere, cycled): per direction, the pass set up once; and the
+// set-up alone (what each pass adds, spread over its pixels).
+static std::vector<glm::dvec3> sky_pass_directions() {
+  std::vector<glm::dvec3> dirs;
+  for (int row = 0; row < 64; ++row)
+    for (int col = 0; col < 64; ++col) {
+      const double zenith = (row + 0.5) / 64.0 * 0.5 * std::numbers::pi, azimuth = (col + 0.5) / 64.0 * 2.0 * std::numbers::pi;
+      dirs.push_back(glm::dvec3(std::sin(zenith) * std::cos(azimuth), std::sin(zenith) * std::sin(azimuth), std::cos(zenith)));
+    }
+  return dirs;
+}
+static void BM_SkyPass(benchmark::State& state) {
+  const AtmosphereParams p = preset("earth");
+  const LutSet luts = bake(p);
+  const std::vector<glm::dvec3> dirs = sky_pass_directions();
+  const glm::dvec3 camera(0.0, 0.0, p.bottom_radius + 1.0), sun(std::sqrt(0.5), 0.0, std::sqrt(0.5));
+  const LutSet::SkyPass pass = luts.sky_pass(camera, sun);
+  size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(pass.radiance(dirs[k++ % dirs.size()]));
+}
+BENCHMARK(BM_SkyPass)->Unit(benchmark::kNanosecond);
+static void BM_SkyPassSetUp(benchmark::State& state) {
+  const AtmosphereParams p = preset("earth");
+  const LutSet luts = bake(p);
+  const glm::dvec3 camera(0.0, 0.0, p.bottom_radius + 1.0), sun(std::sqrt(0.5), 0.0, std::sqrt(0.5));
+  for (auto _ : state) benchmark::DoNotOptimize(luts.sky_pass(camera, sun));
+}
+BENCHMARK(BM_SkyPassSetUp)->Unit(benchmark::kMicrosecond);
 
 static void BM_BakeInScatter(benchmark::State& state) {
   AtmosphereParams p = preset("earth");

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
@@ -29,8 +30,16 @@ LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatter
     throw Error("LUT set: multiple scattering both in the scattering table and in the multiple table");
   for (int i = 0; i < kComponentCount; ++i)
     for (int c = 0; c < 3; ++c) extinction_lanes_[i][c] = static_cast<float>(extinction_.per_component[i][c]);
+  const std::vector<ComponentId>& channels = optical_depth_.channels();
+  for (size_t k = 0; k < channels.size(); ++k)
+    std::memcpy(channel_extinction_lanes_[k], extinction_lanes_[static_cast<int>(channels[k])], sizeof channel_extinction_lanes_[k]);
   if (params_.rayleigh) phase_moments_[int(ComponentId::rayleigh)] = atmolut::phase_moments(*params_.rayleigh);
   if (params_.mie) phase_moments_[int(ComponentId::mie)] = atmolut::phase_moments(*params_.mie);
+  for (const auto* t : {&tables_.scattering, &tables_.multiple})
+    if (*t && (*t)->quantity_index(ScatteringQuantity::multiple_mie) >= 0) {
+      if (!params_.mie) throw Error("LUT set: a table holds multiple_mie but the atmosphere has no Mie component");
+      mie_mie_ = &detail::mie_mie_kernel_table(*params_.mie);
+    }
 }
 
 Rgb LutSet::transmittance_of(const Columns& columns) const {
@@ -42,6 +51,20 @@ Rgb LutSet::transmittance_of(const Columns& columns) const {
     detail::Float4 e;
     std::memcpy(&e, extinction_lanes_[i], sizeof e);
     tau += static_cast<float>(std::clamp(columns.m[i], 0.0, 1e30)) * e;
+  }
+  const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
+  return Rgb(t[0], t[1], t[2]);
+}
+
+Rgb LutSet::transmittance_to_top_at_distance(const OpticalDepthLut::RadiusRow& row, double d) const {
+  // transmittance_of's sum, channel by channel (the others add 0 there), in the same order.
+  float columns[4];
+  optical_depth_.channel_columns_to_top_at_distance(row, d, columns);
+  detail::Float4 tau{};
+  for (size_t k = 0; k < optical_depth_.channels().size(); ++k) {
+    detail::Float4 e;
+    std::memcpy(&e, channel_extinction_lanes_[k], sizeof e);
+    tau += std::min(columns[k], 1e30f) * e;
   }
   const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
   return Rgb(t[0], t[1], t[2]);
@@ -77,25 +100,36 @@ bool LutSet::in_scattering_domain(double r, double mu_s) const {
   return r >= d.r_min - tol && r <= d.r_max + tol && mu_s >= d.mu_s_min - 1e-12;
 }
 
-Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const {
-  const std::optional<ScatteringLut>& table = tables_.multiple ? tables_.multiple : tables_.scattering;
-  if (!table) return Rgb(0.0);
-  const int i = table->quantity_index(ScatteringQuantity::multiple);
-  const int j = table->quantity_index(ScatteringQuantity::multiple_mie);
-  if (i < 0 && j < 0) return Rgb(0.0);
-  Rgb q[4];
-  table->lookup(r, mu, mu_s, nu, ray_hits_ground, q);
-  Rgb out(0.0);
-  if (i >= 0) out += q[i];
-  if (j >= 0 && params_.mie) out += q[j] * detail::mie_mie_kernel(*params_.mie, nu);
-  return out;
+void LutSet::quantity_weights(const ScatteringLut& table, double nu, bool single, bool multiple,
+                              float (&weights)[4]) const {
+  detail::quantity_weights(params_, table, nu, single, multiple, weights, mie_mie_);
 }
 
-Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple) const {
+namespace {
+// A table's ray weights, with the ray's length passed on where the table covers the radius.
+ScatteringLut::RayWeights table_ray(const ScatteringLut& table, double r, double mu, bool ray_hits_ground, double distance) {
+  const ScatteringLut::RadiusWeights at = table.radius_weights(r);
+  return table.ray_weights(at, mu, ray_hits_ground, at.r == r ? distance : -1.0);
+}
+}  // namespace
+
+Rgb LutSet::table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground, double distance) const {
+  const std::optional<ScatteringLut>& table = tables_.multiple ? tables_.multiple : tables_.scattering;
+  if (!table) return Rgb(0.0);
+  float w[4];
+  quantity_weights(*table, nu, false, true, w);
+  return table->lookup_weighted(table_ray(*table, r, mu, ray_hits_ground, distance), table->sun_weights(mu_s), mu_s, nu, w);
+}
+
+Rgb LutSet::table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple,
+                           double distance) const {
   if (!tables_.scattering) return Rgb(0.0);
-  Rgb out = detail::table_radiance(params_, *tables_.scattering, r, mu, mu_s, nu, ray_hits_ground);
-  if (tables_.multiple) return include_multiple ? out + table_multiple(r, mu, mu_s, nu, ray_hits_ground) : out;
-  if (!include_multiple) out = glm::max(out - table_multiple(r, mu, mu_s, nu, ray_hits_ground), Rgb(0.0));
+  const ScatteringLut& table = *tables_.scattering;
+  // Order 1 alone from a fast table is its single-scattering quantities (no subtraction).
+  float w[4];
+  quantity_weights(table, nu, true, include_multiple, w);
+  Rgb out = table.lookup_weighted(table_ray(table, r, mu, ray_hits_ground, distance), table.sun_weights(mu_s), mu_s, nu, w);
+  if (include_multiple && tables_.multiple) out += table_multiple(r, mu, mu_s, nu, ray_hits_ground, distance);
   return out;
 }
 
@@ -122,7 +156,7 @@ bool LutSet::uses_direct_single(const AirSegment& seg) const {
   const double r = clamp_radius(seg.r, R_g, R_t);
   const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
   if (seg.length < full * (1.0 - 1e-9)) return true;
-  return detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, full);
+  return detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, full, seg.ray_hits_ground ? R_g : R_t);
 }
 
 RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include_multiple) const {
@@ -132,20 +166,24 @@ RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include
   const double r = clamp_radius(seg.r, R_g, R_t);
   const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
   const double d = std::min(seg.length, full);
-  // A whole ray to the top is one lookup; any other segment is the difference of two.
-  out.transmittance = d >= full && !seg.ray_hits_ground ? transmittance_to_top(r, seg.mu)
-                                                         : transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
+  // A whole ray to the top is one lookup (at its length, which spares the lookup a square root);
+  // any other segment is the difference of two.
+  out.transmittance =
+      d >= full && !seg.ray_hits_ground
+          ? transmittance_to_top_at_distance(optical_depth_.radius_row(r), full)
+          : transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
   if (!tables_.scattering) return out;
   if (d >= full * (1.0 - 1e-9)) {
-    if (detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, d)) {
+    // (A whole ray ends on the ground or the top: its end radius is known.)
+    if (detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground ? R_g : R_t)) {
       // Twilight: the table's single scattering is replaced by a direct integration.
       Rgb l = integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
-      if (include_multiple) l += table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground);
+      if (include_multiple) l += table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, full);
       out.radiance = l * params_.solar_irradiance;
       return out;
     }
     out.radiance =
-        table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, include_multiple) * params_.solar_irradiance;
+        table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, include_multiple, full) * params_.solar_irradiance;
     return out;
   }
   // Aerial perspective: the sources integrated along the segment. The difference of two table
@@ -161,6 +199,70 @@ RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include
 RadianceTransmittance LutSet::sky(const ViewRay& ray, const glm::dvec3& planet_center, bool include_multiple) const {
   return radiance_along(clip_to_atmosphere(ray, planet_center, params_.bottom_radius, params_.top_radius),
                         include_multiple);
+}
+
+LutSet::SkyPass::SkyPass(const LutSet& luts, const glm::dvec3& camera, const glm::dvec3& sun_direction,
+                         const glm::dvec3& planet_center)
+    : luts_(&luts), camera_(camera), sun_given_(sun_direction), sun_(glm::normalize(sun_direction)), center_(planet_center) {
+  // The camera's and the sun's parts of clip_to_atmosphere and radiance_along, in their order.
+  const double R_g = luts.params_.bottom_radius, R_t = luts.params_.top_radius;
+  p_ = camera - planet_center;
+  r_ = glm::length(p_);
+  if (r_ < R_g) {
+    p_ = r_ > 0.0 ? p_ * (R_g / r_) : glm::dvec3(0.0, 0.0, R_g);
+    r_ = R_g;
+  }
+  inside_ = r_ <= R_t;
+  if (!inside_) return;
+  mu_s_ = clamp_cosine(glm::dot(p_, sun_) / r_);
+  row_ = luts.optical_depth_.radius_row(r_);
+  if (const auto& t = luts.tables_.scattering) {
+    scattering_r_ = t->radius_weights(r_);
+    scattering_slice_ = t->slice(scattering_r_, t->sun_weights(mu_s_));
+  }
+  if (const auto& t = luts.tables_.multiple) {
+    multiple_r_ = t->radius_weights(r_);
+    multiple_slice_ = t->slice(multiple_r_, t->sun_weights(mu_s_));
+  }
+}
+
+RadianceTransmittance LutSet::SkyPass::radiance(const glm::dvec3& direction, bool include_multiple) const {
+  const LutSet& luts = *luts_;
+  if (!inside_) return luts.sky(ViewRay{camera_, direction, sun_given_, -1.0}, center_, include_multiple);
+  const double R_g = luts.params_.bottom_radius, R_t = luts.params_.top_radius;
+  const glm::dvec3 dir = glm::normalize(direction);
+  AirSegment seg;
+  seg.r = r_;
+  seg.mu = clamp_cosine(glm::dot(p_, dir) / r_);
+  seg.mu_s = mu_s_;
+  seg.nu = clamp_cosine(glm::dot(dir, sun_));
+  seg.ray_hits_ground = seg.ends_on_ground = ray_intersects_ground(r_, seg.mu, R_g);
+  seg.length = distance_to_nearest_boundary(r_, seg.mu, R_g, R_t, seg.ray_hits_ground);
+  seg.in_air = seg.length > 0.0;
+  // What the table cannot answer (no air, twilight, no table) takes radiance_along's own path.
+  if (!seg.in_air || !luts.tables_.scattering ||
+      detail::near_shadow(r_, seg.mu, seg.mu_s, seg.nu, seg.length, seg.ray_hits_ground ? R_g : R_t))
+    return luts.radiance_along(seg, include_multiple);
+  RadianceTransmittance out;
+  out.transmittance = seg.ray_hits_ground
+                          ? luts.transmittance_along(r_, seg.mu, seg.length, true)
+                          : luts.transmittance_to_top_at_distance(row_, seg.length);
+  const ScatteringLut& table = *luts.tables_.scattering;
+  float w[4];
+  luts.quantity_weights(table, seg.nu, true, include_multiple, w);
+  // The table's ray is the camera's where the table covers the camera's radius: its length is known.
+  const double d_table = scattering_r_.r == r_ ? seg.length : -1.0;
+  Rgb l = table.lookup_weighted(scattering_slice_, table.ray_weights(scattering_r_, seg.mu, seg.ray_hits_ground, d_table),
+                                seg.mu_s, seg.nu, w);
+  if (include_multiple && luts.tables_.multiple) {
+    const ScatteringLut& m = *luts.tables_.multiple;
+    luts.quantity_weights(m, seg.nu, false, true, w);
+    l += m.lookup_weighted(multiple_slice_,
+                           m.ray_weights(multiple_r_, seg.mu, seg.ray_hits_ground, multiple_r_.r == r_ ? seg.length : -1.0),
+                           seg.mu_s, seg.nu, w);
+  }
+  out.radiance = l * luts.params_.solar_irradiance;
+  return out;
 }
 
 Rgb LutSet::sun_irradiance(double r, double mu_s) const {

@@ -57,10 +57,29 @@ OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
 Columns OpticalDepthLut::column_to_top(double r, double mu) const { return column_to_top(radius_row(r), mu); }
 
 Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
+  return column_at(row, row.mu_axis.position(mu));
+}
+
+Columns OpticalDepthLut::column_to_top_at_distance(const RadiusRow& row, double d) const {
+  return column_at(row, row.mu_axis.position_at_distance(d));
+}
+
+void OpticalDepthLut::channel_columns_to_top_at_distance(const RadiusRow& row, double d, float (&columns)[4]) const {
+  channel_columns_at(row, row.mu_axis.position_at_distance(d), columns);
+}
+
+Columns OpticalDepthLut::column_at(const RadiusRow& row, double x) const {
   Columns out;
-  if (channels_.empty()) return out;
+  float columns[4];
+  channel_columns_at(row, x, columns);
+  for (size_t k = 0; k < channels_.size(); ++k) out[channels_[k]] = columns[k];
+  return out;
+}
+
+void OpticalDepthLut::channel_columns_at(const RadiusRow& row, double x, float (&out)[4]) const {
+  for (float& c : out) c = 0.0f;
+  if (channels_.empty()) return;
   // GL bilinear filtering with clamp-to-edge: the position is in [0, n - 1], so no clamp.
-  const double x = row.mu_axis.position(mu);
   const int x0 = std::min(static_cast<int>(x), mu_texels_ - 2), x1 = x0 + 1;
   const double fx = x - x0;
   const int y0 = row.y0, y1 = row.y1;
@@ -92,8 +111,7 @@ Columns OpticalDepthLut::column_to_top(const RadiusRow& row, double mu) const {
     const detail::Float4 lin0 = ea + gx * (eb - ea), lin1 = ec + gx * (ed - ec);
     columns = detail::where_above_minus_inf(lowest, columns, lin0 + gy * (lin1 - lin0));
   }
-  for (size_t k = 0; k < nc; ++k) out[channels_[k]] = columns[static_cast<int>(k)];
-  return out;
+  for (size_t k = 0; k < nc; ++k) out[k] = columns[static_cast<int>(k)];
 }
 
 Columns OpticalDepthLut::ray_start_column(double r, double mu, bool ray_hits_ground) const {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "atmolut/geometry.h"
+#include "fast_exp.h"
 
 namespace atmolut {
 
@@ -93,7 +94,7 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
 
 ScatteringRay scattering_ray(double bottom_radius, double top_radius, double r, double rho, double mu,
                              bool ray_hits_ground) {
-  const double mu_h = r > bottom_radius ? -rho / r : 0.0;  // horizon_mu, from rho
+  const double mu_h = scattering_horizon_mu(bottom_radius, r, rho);
   ScatteringRay ray;
   ray.mu = ray_hits_ground ? std::min(clamp_cosine(mu), mu_h) : std::max(clamp_cosine(mu), mu_h);
   ray.d = ray_hits_ground ? distance_to_bottom_boundary(r, ray.mu, bottom_radius)
@@ -192,7 +193,14 @@ double scattering_nu_from_x(double mu, double mu_s, double x) {
 }
 
 double ray_length_factor(double bottom_radius, double top_radius, double d) {
-  return -std::expm1(-std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius));
+  const double x = std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius);
+  // 1 - e^-x without libm (whose expm1 was a twentieth of a sky pixel's cost, and exp half that):
+  // below x = 1/4 its series to x^7 (relative error under x^7 / 8! = 1.5e-9), above it the
+  // float exp4 (relative error 3e-7 against 1 - e^-x > 0.22: the float texels' own). Bake and
+  // lookup share this function, so its error cancels.
+  if (x < 0.25) return x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0 * (1.0 - x / 6.0 * (1.0 - x / 7.0))))));
+  const detail::Float4 e = detail::exp4(detail::Float4{static_cast<float>(-std::min(x, 100.0)), 0.0f, 0.0f, 0.0f});
+  return 1.0 - static_cast<double>(e[0]);
 }
 
 namespace {

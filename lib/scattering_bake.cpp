@@ -295,36 +295,37 @@ std::vector<double> phase_moments(const Component& phase, int max_order) {
   return m;
 }
 
-double mie_mie_kernel(const Component& mie, double nu) {
-  constexpr int kIntervals = 1024;
-  struct Table {
-    PhaseKind kind;
-    double g;
-    std::vector<double> k;
-  };
-  thread_local const Table* last = nullptr;
-  if (!last || last->kind != mie.phase || last->g != mie.g) {
-    static std::mutex mutex;
-    static std::vector<std::unique_ptr<Table>> tables;
-    std::lock_guard<std::mutex> lock(mutex);
-    last = nullptr;
-    for (const auto& t : tables)
-      if (t->kind == mie.phase && t->g == mie.g) last = t.get();
-    if (!last) {
-      auto t = std::make_unique<Table>(Table{mie.phase, mie.g, {}});
-      const PhaseProductKernel kernel(mie, mie);
-      for (int i = 0; i <= kIntervals; ++i) {
-        const double s = double(i) / kIntervals;
-        t->k.push_back(kernel(1.0 - 2.0 * s * s));
-      }
-      tables.push_back(std::move(t));
-      last = tables.back().get();
-    }
+const MieMieKernel& mie_mie_kernel_table(const Component& mie) {
+  // One table per phase function, kept for the program's life: a LutSet holds a pointer to its
+  // own, and a lookup then skips this search and its lock.
+  static std::mutex mutex;
+  static std::vector<std::unique_ptr<MieMieKernel>> tables;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& t : tables)
+    if (t->kind == mie.phase && t->g == mie.g) return *t;
+  auto t = std::make_unique<MieMieKernel>();
+  t->kind = mie.phase;
+  t->g = mie.g;
+  const PhaseProductKernel kernel(mie, mie);
+  for (int i = 0; i <= MieMieKernel::kIntervals; ++i) {
+    const double s = double(i) / MieMieKernel::kIntervals;
+    t->k.push_back(kernel(1.0 - 2.0 * s * s));
   }
+  tables.push_back(std::move(t));
+  return *tables.back();
+}
+
+double MieMieKernel::operator()(double nu) const {
   const double x = std::clamp(std::sqrt(std::max(0.0, 0.5 * (1.0 - nu))), 0.0, 1.0) * kIntervals;
   const int i0 = std::min(static_cast<int>(x), kIntervals - 1);
   const double w = x - i0;
-  return last->k[i0] * (1.0 - w) + last->k[i0 + 1] * w;
+  return k[i0] * (1.0 - w) + k[i0 + 1] * w;
+}
+
+double mie_mie_kernel(const Component& mie, double nu) {
+  thread_local const MieMieKernel* last = nullptr;
+  if (!last || last->kind != mie.phase || last->g != mie.g) last = &mie_mie_kernel_table(mie);
+  return (*last)(nu);
 }
 
 double geometric_tail_factor(double last_sum, double before_sum) {
@@ -332,7 +333,7 @@ double geometric_tail_factor(double last_sum, double before_sum) {
   return q / (1.0 - q);
 }
 
-bool near_shadow(double r, double mu, double mu_s, double nu, double d) {
+bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r_end) {
   // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) at the start,
   // the end or the closest approach of the segment. There a 4D table cannot follow the light: it
   // falls by decades as the sun sets and the shadow's edge sweeps along the ray. (Any point
@@ -340,7 +341,7 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d) {
   // so it is negative somewhere on the segment only if it is at an end. The cylinder test this
   // used to make as well could never decide.)
   constexpr double kMuSTwilight = 0.15;
-  double min_mu_s = std::min(mu_s, mu_s_at(r, mu_s, nu, d, radius_at(r, mu, d)));
+  double min_mu_s = std::min(mu_s, mu_s_at(r, mu_s, nu, d, r_end >= 0.0 ? r_end : radius_at(r, mu, d)));
   const double t_c = -r * mu;
   if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
   return min_mu_s < kMuSTwilight;
@@ -353,21 +354,28 @@ Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& 
   return out;
 }
 
-Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
-                   double nu, bool ray_hits_ground) {
-  Rgb q[4];
-  table.lookup(r, mu, mu_s, nu, ray_hits_ground, q);
-  Rgb out(0.0);
+void quantity_weights(const AtmosphereParams& params, const ScatteringLut& table, double nu, bool single, bool multiple,
+                      float (&weights)[4], const MieMieKernel* mie_mie) {
   const auto& quantities = table.quantities();
   for (size_t i = 0; i < quantities.size(); ++i) {
+    double w = 0.0;
     switch (quantities[i]) {
-      case ScatteringQuantity::rayleigh: out += q[i] * rayleigh_phase(nu); break;
-      case ScatteringQuantity::mie: out += q[i] * component_phase(*params.mie, nu); break;
-      case ScatteringQuantity::multiple: out += q[i]; break;
-      case ScatteringQuantity::multiple_mie: out += q[i] * mie_mie_kernel(*params.mie, nu); break;
+      case ScatteringQuantity::rayleigh: w = single ? rayleigh_phase(nu) : 0.0; break;
+      case ScatteringQuantity::mie: w = single ? component_phase(*params.mie, nu) : 0.0; break;
+      case ScatteringQuantity::multiple: w = multiple ? 1.0 : 0.0; break;
+      case ScatteringQuantity::multiple_mie:
+        w = multiple ? (mie_mie ? (*mie_mie)(nu) : mie_mie_kernel(*params.mie, nu)) : 0.0;
+        break;
     }
+    weights[i] = static_cast<float>(w);
   }
-  return out;
+}
+
+Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
+                   double nu, bool ray_hits_ground) {
+  float w[4];
+  quantity_weights(params, table, nu, true, true, w);
+  return table.lookup_weighted(table.ray_weights(r, mu, ray_hits_ground), table.sun_weights(mu_s), mu_s, nu, w);
 }
 
 PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,

@@ -131,6 +131,15 @@ class MieAzimuthKernel {
 };
 // K(nu) of PhaseProductKernel(mie, mie), from a table of 1025 samples in sin(theta / 2) built
 // once per phase function (the evaluation multiplies the multiple_mie quantity by it).
+struct MieMieKernel {
+  static constexpr int kIntervals = 1024;
+  PhaseKind kind = PhaseKind::none;
+  double g = 0.0;
+  std::vector<double> k;  // kIntervals + 1 samples
+  double operator()(double nu) const;
+};
+// The table of this phase function, built on first use and never freed (references stay valid).
+const MieMieKernel& mie_mie_kernel_table(const Component& mie);
 double mie_mie_kernel(const Component& mie, double nu);
 
 // The rest of a series of orders past the last computed one, as a geometric series: the factor
@@ -141,7 +150,9 @@ double geometric_tail_factor(double last_sum, double before_sum);
 
 // Whether the segment [0, d] of the ray passes within the twilight band: the sun's cosine below
 // 0.15 at its start, end or closest approach (every point behind the terminator is inside).
-bool near_shadow(double r, double mu, double mu_s, double nu, double d);
+// r_end: the radius at d where the caller knows it (a whole ray ends on the top or the ground;
+// negative: taken here).
+bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r_end = -1.0);
 
 // The light of the orders that a point scatters towards a view (the fast mode's last
 // scattering, per unit solar irradiance and metre): sum over the scattering components of
@@ -155,6 +166,11 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d);
 Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
                     double mu_s, double nu, Rgb* mie_peak = nullptr);
 
+// The weights of a 4D table's quantities for ScatteringLut::lookup_weighted: their phase
+// functions at nu for its single scattering, its multiple scattering, or both (0 for the
+// others). mie_mie: the kernel's table where the caller holds it (else looked up).
+void quantity_weights(const AtmosphereParams& params, const ScatteringLut& table, double nu, bool single, bool multiple,
+                      float (&weights)[4], const MieMieKernel* mie_mie = nullptr);
 // Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
 Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
                    double nu, bool ray_hits_ground);

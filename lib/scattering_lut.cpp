@@ -86,30 +86,57 @@ AxisWeight axis_weight(double index, int first, int last) {
 }
 }  // namespace
 
-ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool ray_hits_ground) const {
-  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
+ScatteringLut::RadiusWeights ScatteringLut::radius_weights(double r) const {
+  const double R_g = domain_.bottom_radius;
   // A camera outside the covered radii is looked up at the nearest covered one (the query says
   // how many rows were clamped); the geometry of mu is taken at that radius too, so a ray never
   // changes halves.
-  r = clamp_radius(r, domain_.r_min, domain_.r_max);
-  const double rho = safe_sqrt((r - R_g) * (r + R_g));
-  const AxisWeight wr = axis_weight(scattering_x_r_from_rho(rho, rho_min_, rho_max_) * (sizes_.r - 1), 0, sizes_.r - 1);
-  // The ray's mu clamped to its half at the horizon, and its distance to the boundary it reaches:
-  // both the mu axis and the length factor take them.
-  const ScatteringRay ray = scattering_ray(R_g, R_t, r, rho, mu, ray_hits_ground);
-  RayWeights out;
-  out.mu = ray.mu;
-  const int half = sizes_.mu / 2;
-  const double mu_index = scattering_mu_index_from_distance(R_g, R_t, r, rho, shell_h_, ray.d, ray_hits_ground, sizes_.mu);
-  const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
+  RadiusWeights out;
+  out.r = clamp_radius(r, domain_.r_min, domain_.r_max);
+  out.rho = safe_sqrt((out.r - R_g) * (out.r + R_g));
+  out.mu_h = scattering_horizon_mu(R_g, out.r, out.rho);
+  const AxisWeight wr = axis_weight(scattering_x_r_from_rho(out.rho, rho_min_, rho_max_) * (sizes_.r - 1), 0, sizes_.r - 1);
   out.r0 = wr.i0;
   out.r1 = wr.i1;
   out.wr = static_cast<float>(wr.w);
+  return out;
+}
+
+ScatteringLut::RayWeights ScatteringLut::ray_weights(double r, double mu, bool ray_hits_ground) const {
+  return ray_weights(radius_weights(r), mu, ray_hits_ground);
+}
+
+ScatteringLut::RayWeights ScatteringLut::ray_weights(const RadiusWeights& at, double mu, bool ray_hits_ground,
+                                                     double distance) const {
+  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
+  // The ray's mu clamped to its half at the horizon, and its distance to the boundary it reaches:
+  // both the mu axis and the length factor take them. A mu inside its half keeps the caller's
+  // distance (scattering_ray would give the same).
+  const bool inside_half = mu >= -1.0 && mu <= 1.0 && (ray_hits_ground ? mu <= at.mu_h : mu >= at.mu_h);
+  const ScatteringRay ray = distance >= 0.0 && inside_half ? ScatteringRay{mu, distance}
+                                                            : scattering_ray(R_g, R_t, at.r, at.rho, mu, ray_hits_ground);
+  RayWeights out;
+  out.mu = ray.mu;
+  const int half = sizes_.mu / 2;
+  const double mu_index =
+      scattering_mu_index_from_distance(R_g, R_t, at.r, at.rho, shell_h_, ray.d, ray_hits_ground, sizes_.mu);
+  const AxisWeight wm = ray_hits_ground ? axis_weight(mu_index, 0, half - 1) : axis_weight(mu_index, half, sizes_.mu - 1);
+  out.r0 = at.r0;
+  out.r1 = at.r1;
+  out.wr = at.wr;
   out.mu0 = wm.i0;
   out.mu1 = wm.i1;
   out.wmu = static_cast<float>(wm.w);
   if (normalized_) out.factor = ray_length_factor(R_g, R_t, ray.d);
   return out;
+}
+
+ScatteringLut::SunWeights ScatteringLut::sun_weights(double mu_s) const {
+  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
+  const AxisWeight ws =
+      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, shell_h_, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0,
+                  sizes_.mu_s - 1);
+  return {ws.i0, ws.i1, static_cast<float>(ws.w)};
 }
 
 void ScatteringLut::lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const {
@@ -138,14 +165,128 @@ void blend_logs(const float* logs, const size_t (&corner)[8], const float (&weig
     }
   }
 }
+
+// The same for N texels without mu_s pairs (a Slice's).
+template <int NV, int N>
+void blend_logs(const float* logs, const size_t (&corner)[N], const float (&weight)[N], detail::Float4* acc) {
+  constexpr int kVectors = (NV + 3) / 4;
+  for (int j = 0; j < N; ++j) {
+    const float* t = logs + corner[j];
+    for (int v = 0; v < kVectors; ++v) {
+      detail::Float4 a;
+      std::memcpy(&a, t + 4 * v, sizeof a);
+      acc[v] += weight[j] * a;
+    }
+  }
+}
+
+// exp of the blended logs, each quantity's colour with its weight summed, times the ray's factor.
+// The values lie (q0 r, g, b, q1 r | q1 g, b, q2 r, g | q2 b, q3 r, g, b): each vector is weighted
+// lane by lane, and the channels gathered after. Lanes past the quantities (the next texel's
+// logs, or 0) are finite, and their weight is 0.
+Rgb weighted_sum_of_exps(const detail::Float4 (&acc)[3], size_t quantities, const float (&weights)[4], double factor) {
+  float w[4] = {};
+  for (size_t q = 0; q < quantities; ++q) w[q] = weights[q];
+  const detail::Float4 lane_weights[3] = {{w[0], w[0], w[0], w[1]}, {w[1], w[1], w[2], w[2]}, {w[2], w[3], w[3], w[3]}};
+  detail::Float4 p[3] = {};
+  for (size_t v = 0; v < (quantities * 3 + 3) / 4; ++v) p[v] = detail::exp4(acc[v]) * lane_weights[v];
+  return Rgb(p[0][0] + p[0][3] + p[1][2] + p[2][1], p[0][1] + p[1][0] + p[1][3] + p[2][2],
+             p[0][2] + p[1][1] + p[2][0] + p[2][3]) *
+         factor;
+}
 }  // namespace
 
+namespace {
+// Slice's blend: per (mu, nu) texel the 4 (r, mu_s) corners of NV values each, four wide (the
+// loads run into the next texel or the padding; only NV values are stored).
+template <int NV>
+void blend_slice(const float* logs, const ScatteringSizes& sizes, const int (&r_i)[2], const int (&s_i)[2],
+                 const float (&w)[4], float* out) {
+  constexpr int kVectors = (NV + 3) / 4;
+  const size_t width = size_t(sizes.nu) * sizes.mu_s;
+  for (int mu = 0; mu < sizes.mu; ++mu)
+    for (int nu = 0; nu < sizes.nu; ++nu) {
+      detail::Float4 acc[kVectors] = {};
+      for (int j = 0; j < 4; ++j) {
+        if (w[j] == 0.0f) continue;
+        const float* t = logs + ((size_t(r_i[j >> 1]) * sizes.mu + mu) * width + size_t(nu) * sizes.mu_s + s_i[j & 1]) * NV;
+        for (int v = 0; v < kVectors; ++v) {
+          detail::Float4 a;
+          std::memcpy(&a, t + 4 * v, sizeof a);
+          acc[v] += w[j] * a;
+        }
+      }
+      std::memcpy(out + (size_t(mu) * sizes.nu + nu) * NV, acc, NV * sizeof(float));
+    }
+}
+}  // namespace
+
+ScatteringLut::Slice ScatteringLut::slice(const RadiusWeights& at, const SunWeights& sun) const {
+  const size_t stride = quantities_.size() * 3;
+  Slice out;
+  out.logs.assign(size_t(sizes_.mu) * sizes_.nu * stride + 4, 0.0f);
+  const float w[4] = {(1.0f - at.wr) * (1.0f - sun.w), (1.0f - at.wr) * sun.w, at.wr * (1.0f - sun.w), at.wr * sun.w};
+  const int r_i[2] = {at.r0, at.r1}, s_i[2] = {sun.i0, sun.i1};
+  switch (stride) {
+    case 3: blend_slice<3>(log_texels_.data(), sizes_, r_i, s_i, w, out.logs.data()); break;
+    case 6: blend_slice<6>(log_texels_.data(), sizes_, r_i, s_i, w, out.logs.data()); break;
+    case 9: blend_slice<9>(log_texels_.data(), sizes_, r_i, s_i, w, out.logs.data()); break;
+    default: blend_slice<12>(log_texels_.data(), sizes_, r_i, s_i, w, out.logs.data()); break;
+  }
+  return out;
+}
+
+Rgb ScatteringLut::lookup_weighted(const Slice& slice, const RayWeights& ray, double mu_s, double nu,
+                                   const float (&weights)[4]) const {
+  const size_t stride = quantities_.size() * 3;
+  const AxisWeight wn = axis_weight(scattering_x_nu(ray.mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
+  const float fn1 = static_cast<float>(wn.w);
+  size_t corner[4];
+  float weight[4];
+  for (int j = 0; j < 4; ++j) {
+    const bool b = j & 2, c = j & 1;
+    corner[j] = (size_t(b ? ray.mu1 : ray.mu0) * sizes_.nu + size_t(c ? wn.i1 : wn.i0)) * stride;
+    weight[j] = (b ? ray.wmu : 1.0f - ray.wmu) * (c ? fn1 : 1.0f - fn1);
+  }
+  detail::Float4 acc[3] = {};
+  switch (stride) {
+    case 3: blend_logs<3, 4>(slice.logs.data(), corner, weight, acc); break;
+    case 6: blend_logs<6, 4>(slice.logs.data(), corner, weight, acc); break;
+    case 9: blend_logs<9, 4>(slice.logs.data(), corner, weight, acc); break;
+    default: blend_logs<12, 4>(slice.logs.data(), corner, weight, acc); break;
+  }
+  return weighted_sum_of_exps(acc, quantities_.size(), weights, ray.factor);
+}
+
 void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const {
+  lookup(ray, sun_weights(mu_s), mu_s, nu, out);
+}
+
+void ScatteringLut::lookup(const RayWeights& ray, const SunWeights& ws, double mu_s, double nu, Rgb* out) const {
+  float logs[12];
+  blend(ray, ws, mu_s, nu, logs);
+  detail::Float4 acc[3];
+  std::memcpy(acc, logs, sizeof acc);
+  float values[12];
+  for (size_t v = 0; v < (quantities_.size() * 3 + 3) / 4; ++v) {
+    const detail::Float4 e = detail::exp4(acc[v]);
+    for (int i = 0; i < 4; ++i) values[4 * v + i] = e[i];
+  }
+  for (size_t q = 0; q < quantities_.size(); ++q)
+    out[q] = Rgb(values[3 * q], values[3 * q + 1], values[3 * q + 2]) * ray.factor;
+}
+
+Rgb ScatteringLut::lookup_weighted(const RayWeights& ray, const SunWeights& ws, double mu_s, double nu,
+                                   const float (&weights)[4]) const {
+  float logs[12];
+  blend(ray, ws, mu_s, nu, logs);
+  detail::Float4 acc[3];
+  std::memcpy(acc, logs, sizeof acc);
+  return weighted_sum_of_exps(acc, quantities_.size(), weights, ray.factor);
+}
+
+void ScatteringLut::blend(const RayWeights& ray, const SunWeights& ws, double mu_s, double nu, float (&logs)[12]) const {
   const size_t nq = quantities_.size(), stride = nq * 3;
-  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
-  const AxisWeight ws =
-      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, shell_h_, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0,
-                  sizes_.mu_s - 1);
   const AxisWeight wn = axis_weight(scattering_x_nu(ray.mu, mu_s, nu) * (sizes_.nu - 1), 0, sizes_.nu - 1);
   // The 8 (r, mu, nu) corners: offset of their lower mu_s texel, and weight.
   size_t corner[8];
@@ -160,7 +301,7 @@ void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* o
     weight[j] = (a ? ray.wr : 1.0f - ray.wr) * (b ? ray.wmu : 1.0f - ray.wmu) * (c ? fn1 : 1.0f - fn1);
   }
   const size_t ds = size_t(ws.i1 - ws.i0) * stride;
-  const float fs1 = static_cast<float>(ws.w);
+  const float fs1 = ws.w;
   // Accumulated in float (the texels are float): up to 4 quantities, 12 values.
   detail::Float4 acc[3] = {};
   switch (stride) {
@@ -169,12 +310,7 @@ void ScatteringLut::lookup(const RayWeights& ray, double mu_s, double nu, Rgb* o
     case 9: blend_logs<9>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
     default: blend_logs<12>(log_texels_.data(), corner, weight, ds, fs1, acc); break;
   }
-  float values[12];
-  for (size_t v = 0; v < (stride + 3) / 4; ++v) {
-    const detail::Float4 e = detail::exp4(acc[v]);
-    for (int i = 0; i < 4; ++i) values[4 * v + i] = e[i];
-  }
-  for (size_t q = 0; q < nq; ++q) out[q] = Rgb(values[3 * q], values[3 * q + 1], values[3 * q + 2]) * ray.factor;
+  std::memcpy(logs, acc, sizeof logs);
 }
 
 SunAngleTable::RadiusWeights SunAngleTable::radius_weights(double r) const {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <ostream>
 #include <random>
@@ -189,13 +190,14 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
     // lookups share cache lines (the random rays above miss the cache on most of the 16 texels).
     // A 64 x 64 grid over the upper hemisphere (zenith angle by row, azimuth by column) from 1 m
     // up, the sun 45 degrees from the zenith; the table answers every ray.
+    std::vector<ViewRay> sky_rays;
     std::vector<AirSegment> sky;
     for (int row_i = 0; row_i < 64; ++row_i)
       for (int col = 0; col < 64; ++col) {
         const double zenith = (row_i + 0.5) / 64.0 * 0.5 * std::numbers::pi;
         const double azimuth = (col + 0.5) / 64.0 * 2.0 * std::numbers::pi;
-        sky.push_back(clip_to_atmosphere(view_ray_from_angles(params.bottom_radius, 1.0, zenith, std::numbers::pi / 4.0, azimuth, -1.0),
-                                         glm::dvec3(0.0), params.bottom_radius, params.top_radius));
+        sky_rays.push_back(view_ray_from_angles(params.bottom_radius, 1.0, zenith, std::numbers::pi / 4.0, azimuth, -1.0));
+        sky.push_back(clip_to_atmosphere(sky_rays.back(), glm::dvec3(0.0), params.bottom_radius, params.top_radius));
       }
     std::vector<RadianceTransmittance> sky_ref(sky.size());
     std::vector<Rgb> sky_ref_radiance;
@@ -206,13 +208,15 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
     const Rgb sky_p90 = radiance_p90(sky_ref_radiance);
     report << "\n## Sky pass: " << sky.size() << " neighbouring pixels of one camera (1 m up, sun 45 deg from the zenith), one thread, median of "
            << std::max(o.repeats, 3) << "\n\n| method | samples | ns / ray | radiance p50 | p99 | max | non-finite |\n|---|---|---|---|---|---|---|\n";
-    auto sky_row = [&](const std::string& name, const std::string& samples,
-                       const std::function<RadianceTransmittance(const AirSegment&)>& method) {
+    // `pass` sets up the pass (its time is counted, spread over the pixels) and gives pixel i's ray.
+    using Pixel = std::function<RadianceTransmittance(size_t)>;
+    auto sky_row = [&](const std::string& name, const std::string& samples, const std::function<Pixel()>& pass) {
       std::vector<RadianceTransmittance> results(sky.size());
       std::vector<double> times;
       for (int k = 0; k < std::max(o.repeats, 3); ++k) {
         const auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < sky.size(); ++i) results[i] = method(sky[i]);
+        const Pixel pixel = pass();
+        for (size_t i = 0; i < sky.size(); ++i) results[i] = pixel(i);
         times.push_back(seconds_since(t0) / static_cast<double>(sky.size()));
       }
       std::vector<double> errors;
@@ -222,8 +226,13 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
                     median(times) * 1e9, e.p50, e.p99, e.max, e.non_finite);
       report << line;
     };
-    sky_row("lut", "16 texels + transmittance", [&](const AirSegment& s) { return luts.radiance_along(s); });
-    sky_row("seed", "30/20", [&](const AirSegment& s) { return seed_single_scattering(params, s, {30, 20}); });
+    sky_row("lut", "16 texels + transmittance", [&] { return Pixel([&](size_t i) { return luts.radiance_along(sky[i]); }); });
+    // The same table through LutSet::SkyPass: the camera's and the sun's parts once per pass.
+    sky_row("lut, SkyPass", "4 texels (slice) + transmittance", [&] {
+      auto pass = std::make_shared<LutSet::SkyPass>(luts.sky_pass(sky_rays[0].origin, sky_rays[0].sun_direction));
+      return Pixel([&, pass](size_t i) { return pass->radiance(sky_rays[i].direction); });
+    });
+    sky_row("seed", "30/20", [&] { return Pixel([&](size_t i) { return seed_single_scattering(params, sky[i], {30, 20}); }); });
   }
   std::snprintf(line, sizeof line,
                 "\nOptical-depth LUT (%d x %d, log-bilinear) transmittance error on %zu test rays: p50 %.2e, "

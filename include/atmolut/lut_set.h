@@ -28,6 +28,10 @@ struct InScatterTables {
 // table's along an axis (small test bakes stay small); r is 1 for a table of one altitude.
 ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude);
 
+namespace detail {
+struct MieMieKernel;
+}
+
 class LutSet {
  public:
   LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables = {});
@@ -80,19 +84,61 @@ class LutSet {
   // Whether (r, mu_s) lies inside what the 4D table covers; outside, lookups are clamped to its edge.
   bool in_scattering_domain(double r, double mu_s) const;
   // Radiance for unit solar irradiance from the 4D table for a whole ray (phase functions applied).
-  Rgb table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple = true) const;
+  // distance: the ray's length (distance_to_nearest_boundary), where the caller has it (spares a
+  // square root; negative: taken here).
+  Rgb table_radiance(double r, double mu, double mu_s, double nu, bool ray_hits_ground, bool include_multiple = true,
+                     double distance = -1.0) const;
   // The table's multiple scattering (orders >= 2) alone, unit solar irradiance.
-  Rgb table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground) const;
+  Rgb table_multiple(double r, double mu, double mu_s, double nu, bool ray_hits_ground, double distance = -1.0) const;
+
+  // One camera and one sun, many view directions: a sky pass, a cube-map face, a probe. What
+  // depends on the camera's radius and the sun's angle alone is taken once: the optical-depth
+  // row, and each 4D table's 2D slice over (mu, nu) there (ScatteringLut::Slice: 4 texels a
+  // lookup instead of 16; 48 KB and some 20 us for earth's fast table). Each direction then
+  // costs only its own part of radiance_along, and its result equals sky()'s within float
+  // rounding (the same blend, summed in another order; the geometry and every decision along
+  // it are the same to the last bit). A camera in space takes sky()'s path (its rays enter the
+  // atmosphere at different radii). The set must outlive the pass.
+  class SkyPass {
+   public:
+    SkyPass(const LutSet& luts, const glm::dvec3& camera, const glm::dvec3& sun_direction,
+            const glm::dvec3& planet_center = glm::dvec3(0.0));
+    // The whole ray from the camera along `direction` (any length but 0) to the top or the ground.
+    RadianceTransmittance radiance(const glm::dvec3& direction, bool include_multiple = true) const;
+
+   private:
+    const LutSet* luts_;
+    glm::dvec3 camera_, sun_given_, sun_, center_;  // sun_: sun_given_ normalized
+    glm::dvec3 p_{0.0};         // the camera relative to the centre, on the ground if it was below
+    double r_ = 0.0, mu_s_ = 0.0;
+    bool inside_ = false;       // the camera is in the atmosphere (or on the ground)
+    OpticalDepthLut::RadiusRow row_;
+    ScatteringLut::RadiusWeights scattering_r_, multiple_r_;
+    ScatteringLut::Slice scattering_slice_, multiple_slice_;  // each table at the camera's radius and sun
+  };
+  SkyPass sky_pass(const glm::dvec3& camera, const glm::dvec3& sun_direction,
+                   const glm::dvec3& planet_center = glm::dvec3(0.0)) const {
+    return SkyPass(*this, camera, sun_direction, planet_center);
+  }
 
  private:
+  // The weights of a 4D table's quantities for lookup_weighted: their phase functions at nu for
+  // its single scattering, its multiple scattering, or both (0 for the others).
+  void quantity_weights(const ScatteringLut& table, double nu, bool single, bool multiple, float (&weights)[4]) const;
+  // transmittance_to_top from the optical-depth row at r and the ray's length d to the top, the
+  // columns taken as the texels' floats (transmittance_of's figures, without its doubles).
+  Rgb transmittance_to_top_at_distance(const OpticalDepthLut::RadiusRow& row, double d) const;
+
   AtmosphereParams params_;
   OpticalDepthLut optical_depth_;
   Extinction extinction_;
   // The same per component in single precision, four lanes (R, G, B, 0) each: transmittance_of's
   // three multiply-adds.
   alignas(16) float extinction_lanes_[kComponentCount][4] = {};
+  alignas(16) float channel_extinction_lanes_[4][4] = {};  // the same per channel of the optical-depth table
   InScatterTables tables_;
   PhaseMoments phase_moments_[kComponentCount];
+  const detail::MieMieKernel* mie_mie_ = nullptr;  // the multiple_mie quantity's kernel, where a table holds it
 };
 
 // Bakes every table the parameters' scene needs.

@@ -41,6 +41,12 @@ class OpticalDepthLut {
   };
   RadiusRow radius_row(double r) const;
   Columns column_to_top(const RadiusRow& row, double mu) const;
+  // The same from the ray's distance to the top (distance_to_top_boundary), where the caller has
+  // it: no square root.
+  Columns column_to_top_at_distance(const RadiusRow& row, double d) const;
+  // Its columns as floats in the order of channels() (lanes past them 0), as the texels hold
+  // them: for a transmittance taken straight from them (LutSet), without doubles in between.
+  void channel_columns_to_top_at_distance(const RadiusRow& row, double d, float (&columns)[4]) const;
   // Column densities over the first d metres of the ray (r, mu). A ray that hits the ground is
   // looked up in reverse, from each end upwards, so both lookups are rays that reach the top.
   Columns column_along(double r, double mu, double d, bool ray_hits_ground) const;
@@ -55,6 +61,9 @@ class OpticalDepthLut {
   std::vector<ComponentId> channels_;
   std::vector<float> texels_;
   std::vector<float> log_texels_;  // log of each texel (where > 0), kept so a lookup takes no log
+  // At a texel-index position along mu: as Columns, and as channel_columns_to_top_at_distance's lanes.
+  Columns column_at(const RadiusRow& row, double mu_position) const;
+  void channel_columns_at(const RadiusRow& row, double mu_position, float (&columns)[4]) const;
 };
 
 // Bakes the table at params.luts.transmittance_{mu,r}.

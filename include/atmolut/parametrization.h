@@ -32,9 +32,10 @@ struct TransmittanceMuAxis {
   double last = 0.0;                // n_mu - 1
   double position(double mu) const {
     mu = clamp_cosine(mu);
-    const double d = -r * mu + safe_sqrt(shell_rt2 + r * r * mu * mu);
-    return std::clamp((d - d_min) * texels_per_metre, 0.0, last);
+    return position_at_distance(-r * mu + safe_sqrt(shell_rt2 + r * r * mu * mu));
   }
+  // The same from the ray's distance d to the top, where the caller has it.
+  double position_at_distance(double d) const { return std::clamp((d - d_min) * texels_per_metre, 0.0, last); }
 };
 TransmittanceMuAxis transmittance_mu_axis(double top_radius, double r, double rho, double H, int mu_texels);
 double transmittance_v_from_rho(double rho, double H, int r_texels);
@@ -75,6 +76,8 @@ double scattering_mu_index(double bottom_radius, double top_radius, double r, do
 struct ScatteringRay {
   double mu = 0.0, d = 0.0;
 };
+// The horizon's zenith cosine at r, from rho (horizon_mu without its square root).
+inline double scattering_horizon_mu(double bottom_radius, double r, double rho) { return r > bottom_radius ? -rho / r : 0.0; }
 ScatteringRay scattering_ray(double bottom_radius, double top_radius, double r, double rho, double mu,
                              bool ray_hits_ground);
 // The same index from what a lookup has at hand: r (clamped to the shell), rho, H =

@@ -79,6 +79,38 @@ class ScatteringLut {
   };
   RayWeights ray_weights(double r, double mu, bool ray_hits_ground) const;
   void lookup(const RayWeights& ray, double mu_s, double nu, Rgb* out) const;
+  // Finer steps, for many lookups from one camera under one sun (LutSet::SkyPass): the radius's
+  // part of ray_weights (its texels and weight, and the radius, clamped to the domain, and rho
+  // the mu axis is taken at) and the sun's part of lookup (its mu_s texels and weight).
+  // distance: the ray's length from at_radius.r to the boundary it reaches
+  // (distance_to_nearest_boundary), where the caller has it (negative: taken here).
+  struct RadiusWeights {
+    double r = 0.0, rho = 0.0, mu_h = 0.0;  // mu_h: the horizon's cosine there
+    int r0 = 0, r1 = 0;
+    float wr = 0.0f;
+  };
+  RadiusWeights radius_weights(double r) const;
+  RayWeights ray_weights(const RadiusWeights& at_radius, double mu, bool ray_hits_ground, double distance = -1.0) const;
+  struct SunWeights {
+    int i0 = 0, i1 = 0;
+    float w = 0.0f;
+  };
+  SunWeights sun_weights(double mu_s) const;
+  void lookup(const RayWeights& ray, const SunWeights& sun, double mu_s, double nu, Rgb* out) const;
+  // The quantities' sum with a weight each (their phase functions at nu, say), in float like the
+  // texels: one colour instead of one per quantity.
+  Rgb lookup_weighted(const RayWeights& ray, const SunWeights& sun, double mu_s, double nu,
+                      const float (&weights)[4]) const;
+  // A 2D slice over (mu, nu) at one radius under one sun: the blend of the radius's and the sun's
+  // texels (in log space, as lookup blends them) taken once, so that a lookup in it blends 4
+  // texels instead of 16. What a sky pass from one camera needs (LutSet::SkyPass); its lookups
+  // equal lookup_weighted's within float rounding (the same sums, in another order).
+  struct Slice {
+    std::vector<float> logs;  // (mu_i * nu texels + nu_i) * 3 per quantity, padded by 4
+  };
+  Slice slice(const RadiusWeights& at_radius, const SunWeights& sun) const;
+  // ray's r texels are not read (the slice has blended them).
+  Rgb lookup_weighted(const Slice& slice, const RayWeights& ray, double mu_s, double nu, const float (&weights)[4]) const;
 
  private:
   ScatteringDomain domain_;
@@ -87,6 +119,8 @@ class ScatteringLut {
   std::vector<float> texels_;
   std::vector<float> log_texels_;  // log of each value floored at 1e-12 of its channel's maximum
   bool normalized_ = true;
+  // The blended logs of the values (3 per quantity).
+  void blend(const RayWeights& ray, const SunWeights& sun, double mu_s, double nu, float (&logs)[12]) const;
   double mu_s_a_min_ = 1.0;  // scattering_mu_s_a(mu_s_min), kept: a lookup would take two square roots for it
   double rho_min_ = 0.0, rho_max_ = 0.0, shell_h_ = 0.0;  // rho at r_min and r_max, and H: square roots kept
 };
