@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -27,10 +28,16 @@ using namespace atmolut;
 
 namespace {
 
+// The first check of the error target comes after kMinPaths (MonteCarloOptions::min_paths):
+// where rare paths carry the light, a run stopped on its own standard error comes out low. On
+// mars, nadir from 64 km with the sun 6 degrees down (no ground), 65536 paths stopped at a
+// stated 0.5 % came out 2.0 % low in blue against a run to 0.15 % (125 s).
 #ifdef ATMOLUT_LONG_TESTS
 constexpr double kMonteCarloError = 0.003;
+constexpr std::uint64_t kMinPaths = std::uint64_t(1) << 20;
 #else
 constexpr double kMonteCarloError = 0.02;
+constexpr std::uint64_t kMinPaths = 65536;
 #endif
 
 struct Reference {
@@ -62,7 +69,7 @@ Reference monte_carlo(const AtmosphereParams& p, size_t view_stride = 1) {
     o.paths = std::uint64_t(1) << 24;
     o.target_relative_error = kMonteCarloError;
     o.target_absolute_error = kMonteCarloError * floor;
-    o.min_paths = 65536;  // see MonteCarloOptions::min_paths: twilight needs the rare paths
+    o.min_paths = kMinPaths;  // see MonteCarloOptions::min_paths: twilight needs the rare paths
     o.threads = 0;
     o.seed = 1000 + i;
     const MonteCarloEstimate e = monte_carlo_radiance(p, ref.views[i].ray(p), o);
