@@ -30,41 +30,50 @@ SphereHits intersect_sphere(const glm::dvec3& origin, const glm::dvec3& dir,
   return hits;
 }
 
-AirSegment clip_to_atmosphere(const ViewRay& ray, const glm::dvec3& planet_center,
-                              double bottom_radius, double top_radius) {
+void stand_on_ground(glm::dvec3& p, double& r, double bottom_radius) {
+  if (r >= bottom_radius) return;
+  p = r > 0.0 ? p * (bottom_radius / r) : glm::dvec3(0.0, 0.0, bottom_radius);
+  r = bottom_radius;
+}
+
+AirSegment whole_ray_from(const glm::dvec3& p, double r, const glm::dvec3& dir, const glm::dvec3& sun,
+                          double bottom_radius, double top_radius) {
   AirSegment seg;
-  const glm::dvec3 dir = glm::normalize(ray.direction);
-  const glm::dvec3 sun = glm::normalize(ray.sun_direction);
-  glm::dvec3 p = ray.origin - planet_center;
-  double r = glm::length(p);
-  if (r < bottom_radius) {
-    // A camera below the ground stands on it (straight up where it is the centre itself).
-    p = r > 0.0 ? p * (bottom_radius / r) : glm::dvec3(0.0, 0.0, bottom_radius);
-    r = bottom_radius;
-  }
-  if (r > top_radius) {
-    const SphereHits hits = intersect_sphere(p, dir, glm::dvec3(0.0), top_radius);
-    if (!hits.hit || hits.t_far <= 0.0) return seg;  // misses the atmosphere
-    seg.start_distance = std::max(hits.t_near, 0.0);
-    p += seg.start_distance * dir;
-    r = top_radius;  // the entry point lies on the top sphere; |p| carries rounding only
-  }
   seg.r = r;
   seg.mu = clamp_cosine(glm::dot(p, dir) / r);
   seg.mu_s = clamp_cosine(glm::dot(p, sun) / r);
   seg.nu = clamp_cosine(glm::dot(dir, sun));
-  seg.ray_hits_ground = ray_intersects_ground(r, seg.mu, bottom_radius);
-  double length = distance_to_nearest_boundary(r, seg.mu, bottom_radius, top_radius, seg.ray_hits_ground);
-  seg.ends_on_ground = seg.ray_hits_ground;
+  seg.ray_hits_ground = seg.ends_on_ground = ray_intersects_ground(r, seg.mu, bottom_radius);
+  seg.length = distance_to_nearest_boundary(r, seg.mu, bottom_radius, top_radius, seg.ray_hits_ground);
+  seg.in_air = seg.length > 0.0;
+  return seg;
+}
+
+AirSegment clip_to_atmosphere(const ViewRay& ray, const glm::dvec3& planet_center,
+                              double bottom_radius, double top_radius) {
+  const glm::dvec3 dir = glm::normalize(ray.direction);
+  const glm::dvec3 sun = glm::normalize(ray.sun_direction);
+  glm::dvec3 p = ray.origin - planet_center;
+  double r = glm::length(p);
+  stand_on_ground(p, r, bottom_radius);
+  double start_distance = 0.0;
+  if (r > top_radius) {
+    const SphereHits hits = intersect_sphere(p, dir, glm::dvec3(0.0), top_radius);
+    if (!hits.hit || hits.t_far <= 0.0) return AirSegment{};  // misses the atmosphere
+    start_distance = std::max(hits.t_near, 0.0);
+    p += start_distance * dir;
+    r = top_radius;  // the entry point lies on the top sphere; |p| carries rounding only
+  }
+  AirSegment seg = whole_ray_from(p, r, dir, sun, bottom_radius, top_radius);
+  seg.start_distance = start_distance;
   if (ray.max_distance >= 0.0) {
-    const double remaining = ray.max_distance - seg.start_distance;
-    if (remaining < length) {
-      length = std::max(remaining, 0.0);
+    const double remaining = ray.max_distance - start_distance;
+    if (remaining < seg.length) {
+      seg.length = std::max(remaining, 0.0);
       seg.ends_on_ground = false;
+      seg.in_air = seg.length > 0.0;
     }
   }
-  seg.length = length;
-  seg.in_air = length > 0.0;
   return seg;
 }
 

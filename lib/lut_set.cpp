@@ -42,18 +42,25 @@ LutSet::LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatter
     }
 }
 
+namespace {
+// exp(-optical depth), the depth capped at 1e4 (exp4 gives 0 from 87 on anyway).
+Rgb transmittance_of_depth(const detail::Float4& tau) {
+  const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
+  return Rgb(t[0], t[1], t[2]);
+}
+}  // namespace
+
 Rgb LutSet::transmittance_of(const Columns& columns) const {
   // Optical depth sum_c extinction_c max(column_c, 0) in float, like the texels the columns come
   // from. Each column is clamped to [0, 1e30] before its conversion (a finite double past float's
-  // range would be undefined behaviour), the depth to 1e4 (exp4 gives 0 from 87 on anyway).
+  // range would be undefined behaviour).
   detail::Float4 tau{};
   for (int i = 0; i < kComponentCount; ++i) {
     detail::Float4 e;
     std::memcpy(&e, extinction_lanes_[i], sizeof e);
     tau += static_cast<float>(std::clamp(columns.m[i], 0.0, 1e30)) * e;
   }
-  const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
-  return Rgb(t[0], t[1], t[2]);
+  return transmittance_of_depth(tau);
 }
 
 Rgb LutSet::transmittance_to_top_at_distance(const OpticalDepthLut::RadiusRow& row, double d) const {
@@ -66,8 +73,7 @@ Rgb LutSet::transmittance_to_top_at_distance(const OpticalDepthLut::RadiusRow& r
     std::memcpy(&e, channel_extinction_lanes_[k], sizeof e);
     tau += std::min(columns[k], 1e30f) * e;
   }
-  const detail::Float4 t = detail::exp4(detail::Float4{} - detail::min4(tau, detail::Float4{1e4f, 1e4f, 1e4f, 1e4f}));
-  return Rgb(t[0], t[1], t[2]);
+  return transmittance_of_depth(tau);
 }
 
 Rgb LutSet::transmittance_to_top(double r, double mu) const {
@@ -106,10 +112,15 @@ void LutSet::quantity_weights(const ScatteringLut& table, double nu, bool single
 }
 
 namespace {
-// A table's ray weights, with the ray's length passed on where the table covers the radius.
-ScatteringLut::RayWeights table_ray(const ScatteringLut& table, double r, double mu, bool ray_hits_ground, double distance) {
-  const ScatteringLut::RadiusWeights at = table.radius_weights(r);
+// A table's ray weights at its radius weights `at` for a ray from r of length `distance`: the
+// length is passed on where the table covers r (a camera outside its radii is looked up at the
+// nearest one it covers, where the ray's length differs).
+ScatteringLut::RayWeights table_ray(const ScatteringLut& table, const ScatteringLut::RadiusWeights& at, double r,
+                                    double mu, bool ray_hits_ground, double distance) {
   return table.ray_weights(at, mu, ray_hits_ground, at.r == r ? distance : -1.0);
+}
+ScatteringLut::RayWeights table_ray(const ScatteringLut& table, double r, double mu, bool ray_hits_ground, double distance) {
+  return table_ray(table, table.radius_weights(r), r, mu, ray_hits_ground, distance);
 }
 }  // namespace
 
@@ -208,10 +219,7 @@ LutSet::SkyPass::SkyPass(const LutSet& luts, const glm::dvec3& camera, const glm
   const double R_g = luts.params_.bottom_radius, R_t = luts.params_.top_radius;
   p_ = camera - planet_center;
   r_ = glm::length(p_);
-  if (r_ < R_g) {
-    p_ = r_ > 0.0 ? p_ * (R_g / r_) : glm::dvec3(0.0, 0.0, R_g);
-    r_ = R_g;
-  }
+  stand_on_ground(p_, r_, R_g);
   inside_ = r_ <= R_t;
   if (!inside_) return;
   mu_s_ = clamp_cosine(glm::dot(p_, sun_) / r_);
@@ -230,15 +238,7 @@ RadianceTransmittance LutSet::SkyPass::radiance(const glm::dvec3& direction, boo
   const LutSet& luts = *luts_;
   if (!inside_) return luts.sky(ViewRay{camera_, direction, sun_given_, -1.0}, center_, include_multiple);
   const double R_g = luts.params_.bottom_radius, R_t = luts.params_.top_radius;
-  const glm::dvec3 dir = glm::normalize(direction);
-  AirSegment seg;
-  seg.r = r_;
-  seg.mu = clamp_cosine(glm::dot(p_, dir) / r_);
-  seg.mu_s = mu_s_;
-  seg.nu = clamp_cosine(glm::dot(dir, sun_));
-  seg.ray_hits_ground = seg.ends_on_ground = ray_intersects_ground(r_, seg.mu, R_g);
-  seg.length = distance_to_nearest_boundary(r_, seg.mu, R_g, R_t, seg.ray_hits_ground);
-  seg.in_air = seg.length > 0.0;
+  const AirSegment seg = whole_ray_from(p_, r_, glm::normalize(direction), sun_, R_g, R_t);
   // What the table cannot answer (no air, twilight, no table) takes radiance_along's own path.
   if (!seg.in_air || !luts.tables_.scattering ||
       detail::near_shadow(r_, seg.mu, seg.mu_s, seg.nu, seg.length, seg.ray_hits_ground ? R_g : R_t))
@@ -250,15 +250,12 @@ RadianceTransmittance LutSet::SkyPass::radiance(const glm::dvec3& direction, boo
   const ScatteringLut& table = *luts.tables_.scattering;
   float w[4];
   luts.quantity_weights(table, seg.nu, true, include_multiple, w);
-  // The table's ray is the camera's where the table covers the camera's radius: its length is known.
-  const double d_table = scattering_r_.r == r_ ? seg.length : -1.0;
-  Rgb l = table.lookup_weighted(scattering_slice_, table.ray_weights(scattering_r_, seg.mu, seg.ray_hits_ground, d_table),
+  Rgb l = table.lookup_weighted(scattering_slice_, table_ray(table, scattering_r_, r_, seg.mu, seg.ray_hits_ground, seg.length),
                                 seg.mu_s, seg.nu, w);
   if (include_multiple && luts.tables_.multiple) {
     const ScatteringLut& m = *luts.tables_.multiple;
     luts.quantity_weights(m, seg.nu, false, true, w);
-    l += m.lookup_weighted(multiple_slice_,
-                           m.ray_weights(multiple_r_, seg.mu, seg.ray_hits_ground, multiple_r_.r == r_ ? seg.length : -1.0),
+    l += m.lookup_weighted(multiple_slice_, table_ray(m, multiple_r_, r_, seg.mu, seg.ray_hits_ground, seg.length),
                            seg.mu_s, seg.nu, w);
   }
   out.radiance = l * luts.params_.solar_irradiance;

@@ -194,11 +194,9 @@ Rgb weighted_sum_of_exps(const detail::Float4 (&acc)[3], size_t quantities, cons
              p[0][2] + p[1][1] + p[2][0] + p[2][3]) *
          factor;
 }
-}  // namespace
 
-namespace {
-// Slice's blend: per (mu, nu) texel the 4 (r, mu_s) corners of NV values each, four wide (the
-// loads run into the next texel or the padding; only NV values are stored).
+// Slice's blend: per (mu, nu) texel the 4 (r, mu_s) corners of NV values each (blend_logs; only
+// NV values are stored).
 template <int NV>
 void blend_slice(const float* logs, const ScatteringSizes& sizes, const int (&r_i)[2], const int (&s_i)[2],
                  const float (&w)[4], float* out) {
@@ -206,16 +204,11 @@ void blend_slice(const float* logs, const ScatteringSizes& sizes, const int (&r_
   const size_t width = size_t(sizes.nu) * sizes.mu_s;
   for (int mu = 0; mu < sizes.mu; ++mu)
     for (int nu = 0; nu < sizes.nu; ++nu) {
+      size_t corner[4];
+      for (int j = 0; j < 4; ++j)
+        corner[j] = ((size_t(r_i[j >> 1]) * sizes.mu + mu) * width + size_t(nu) * sizes.mu_s + s_i[j & 1]) * NV;
       detail::Float4 acc[kVectors] = {};
-      for (int j = 0; j < 4; ++j) {
-        if (w[j] == 0.0f) continue;
-        const float* t = logs + ((size_t(r_i[j >> 1]) * sizes.mu + mu) * width + size_t(nu) * sizes.mu_s + s_i[j & 1]) * NV;
-        for (int v = 0; v < kVectors; ++v) {
-          detail::Float4 a;
-          std::memcpy(&a, t + 4 * v, sizeof a);
-          acc[v] += w[j] * a;
-        }
-      }
+      blend_logs<NV, 4>(logs, corner, w, acc);
       std::memcpy(out + (size_t(mu) * sizes.nu + nu) * NV, acc, NV * sizeof(float));
     }
 }

@@ -111,6 +111,14 @@ struct ViewRay {
   double max_distance = -1.0;    // from the camera; < 0: to the top or the ground
 };
 
+// clip_to_atmosphere's two steps for a camera that is not in space (LutSet::SkyPass takes the
+// first once per camera): a camera below the ground stands on it (p and r moved there; straight
+// up where it is the centre itself), and the whole ray from p (|p| = r in the shell) along the
+// unit direction dir, the sun along the unit direction sun.
+void stand_on_ground(glm::dvec3& p, double& r, double bottom_radius);
+AirSegment whole_ray_from(const glm::dvec3& p, double r, const glm::dvec3& dir, const glm::dvec3& sun,
+                          double bottom_radius, double top_radius);
+
 AirSegment clip_to_atmosphere(const ViewRay& ray, const glm::dvec3& planet_center,
                               double bottom_radius, double top_radius);
 
