@@ -26,6 +26,7 @@
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
 #include <ImfOutputFile.h>
+#include <ImfThreading.h>
 #include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
 #include <half.h>
@@ -326,7 +327,10 @@ struct ExrImage {
 void write_image_to(const fs::path& file, const ExrImage& image, const AtmosphereParams& params) {
   const size_t nc = image.channels.size();
   Imf::Header header(image.width, image.height);
-  header.compression() = Imf::ZIP_COMPRESSION;
+  // Half floats deflate to about half their size (earth's default table: 25.4 MB to 13.9 MB).
+  // Float32 texels barely do (50.6 MB to 45.8 MB) at five times the write time (1.25 s against
+  // 0.31 s) and no faster a load: stored raw.
+  header.compression() = image.halves ? Imf::ZIP_COMPRESSION : Imf::NO_COMPRESSION;
   header.lineOrder() = Imf::INCREASING_Y;
   const Imf::PixelType type = image.halves ? Imf::HALF : Imf::FLOAT;
   for (const std::string& c : image.channels) header.channels().insert(c, Imf::Channel(type));
@@ -1154,6 +1158,11 @@ std::string describe_folder(const fs::path& dir) {
 }  // namespace
 
 std::string params_hash_hex(const AtmosphereParams& params) { return hex16(params_hash(params)); }
+
+void set_file_threads(int workers) {
+  if (workers < 0) throw Error("set_file_threads: " + std::to_string(workers) + " worker threads (0 or more)");
+  Imf::setGlobalThreadCount(workers);
+}
 
 void write_optical_depth_exr(const OpticalDepthLut& lut, const AtmosphereParams& params, const std::string& path) {
   check_lut_matches(lut, params, path);

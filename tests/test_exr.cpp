@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include <ImfChannelList.h>
+#include <ImfCompression.h>
 #include <ImfDoubleAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -1045,6 +1046,28 @@ TEST_F(InScatterExrTest, TransferTableWithMiePeakRoundTrips) {
                     read_sun_angle_exr((d / kMultipleTransferFile).string(), p, SunAngleTableKind::multiple_transfer);
                   }),
                   "holds part of the Mie peak: missing channel transfer_mie_hh.B");
+}
+
+// Float32 files are stored raw and float16 files deflated (exr.h); with worker threads
+// compressing and decompressing the blocks, both round trips are unchanged.
+TEST_F(InScatterExrTest, FilesRoundTripTheSameWithWorkerThreads) {
+  EXPECT_CONTAINS(error_of([] { set_file_threads(-1); }), "-1 worker threads");
+  for (int workers : {0, 2}) {
+    set_file_threads(workers);
+    for (StorageFormat format : {StorageFormat::float32, StorageFormat::float16}) {
+      const AtmosphereParams p = inscatter_params(format);
+      const LutSet set = inscatter_set(p, all_tables(p));
+      const fs::path d = dir_ / ("workers" + std::to_string(workers) + format_name_for_test(format));
+      write_lut_set(set, d.string());
+      expect_same_tables(set, load_lut_set(d.string()), format == StorageFormat::float16);
+      for (const char* f : {kOpticalDepthFile, kScatteringFile, kIrradianceFile, kMultipleTransferFile}) {
+        Imf::InputFile in((d / f).string().c_str());
+        const bool half = format == StorageFormat::float16 && std::string(f) != kOpticalDepthFile;
+        EXPECT_EQ(in.header().compression(), half ? Imf::ZIP_COMPRESSION : Imf::NO_COMPRESSION) << f << " " << workers;
+      }
+    }
+  }
+  set_file_threads(0);
 }
 
 TEST_F(InScatterExrTest, EveryTableFloat16RoundTripEqualsTheRoundedTables) {

@@ -1,11 +1,13 @@
 // atmolut: bake, query, render, bench and inspect atmosphere LUTs from the command line.
 // A thin layer over the library: every number comes from atmolut's public API.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -112,6 +114,9 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // Each command is a process of its own: its files are read and written on its threads.
+    const int threads = *bake_cmd ? bake_threads : *query_cmd ? query_threads : 0;
+    set_file_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     if (*bake_cmd) {
       const AtmosphereParams params = bake_src.load();
       cli::BakeCommandOptions b;

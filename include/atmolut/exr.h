@@ -5,6 +5,8 @@
 // each quantity multiplied by a power of two (header attribute atmolut.scale.<quantity>, also in
 // the manifest) that keeps it in the half range; loading divides it out again, and gives back
 // exactly the table that detail::round_quantities_to_half (lib/half_float.h) makes in memory.
+// Float16 files are ZIP-compressed (to about half their size); float32 files are stored raw
+// (ZIP kept 90 % of their size and took five times as long to write).
 // Every write goes to a temporary name in the same folder and is renamed when whole, so an
 // interrupted bake never leaves a file that loads and never harms an older good one. Loading
 // checks the kind, dimensions, format version and parameter hash and throws atmolut::Error
@@ -96,6 +98,11 @@ void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport&
 LutSet load_lut_set(const std::string& dir);
 // The same, and throws unless the folder was baked for exactly `expected`.
 LutSet load_lut_set(const std::string& dir, const AtmosphereParams& expected);
+
+// Worker threads that compress and decompress the files' blocks while the calling thread does
+// the file I/O; 0 (OpenEXR's default) does all of it on the calling thread. OpenEXR keeps one
+// pool for the whole process, so this sets it for every OpenEXR user there. Throws for < 0.
+void set_file_threads(int workers);
 
 // Hex form of params_hash, as stored in headers and the manifest.
 std::string params_hash_hex(const AtmosphereParams& params);
