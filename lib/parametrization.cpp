@@ -149,20 +149,28 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 
 // a(mu_s) of Bruneton's mu_s mapping.
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s) {
-  return scattering_mu_s_a(bottom_radius, top_radius, shell_h(bottom_radius, top_radius), mu_s);
-}
-
-double scattering_mu_s_a(double bottom_radius, double top_radius, double H, double mu_s) {
   const double d_min = top_radius - bottom_radius;
   const double d = distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius);
-  return (d - d_min) / (H - d_min);
+  return (d - d_min) / (shell_h(bottom_radius, top_radius) - d_min);
 }
 
-double scattering_x_mu_s_from_a(double a, double A) { return std::clamp(std::max(1.0 - a / A, 0.0) / (1.0 + a), 0.0, 1.0); }
+ScatteringMuSAxis scattering_mu_s_axis(double bottom_radius, double top_radius, double mu_s_min) {
+  ScatteringMuSAxis axis;
+  axis.bottom_radius = bottom_radius;
+  axis.top_radius = top_radius;
+  axis.d_min = top_radius - bottom_radius;
+  axis.per_metre = 1.0 / (shell_h(bottom_radius, top_radius) - axis.d_min);
+  axis.per_a_min = 1.0 / scattering_mu_s_a(bottom_radius, top_radius, mu_s_min);
+  return axis;
+}
+
+double ScatteringMuSAxis::x(double mu_s) const {
+  const double a = (distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius) - d_min) * per_metre;
+  return std::clamp(std::max(1.0 - a * per_a_min, 0.0) / (1.0 + a), 0.0, 1.0);
+}
 
 double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s) {
-  return scattering_x_mu_s_from_a(scattering_mu_s_a(bottom_radius, top_radius, mu_s),
-                                  scattering_mu_s_a(bottom_radius, top_radius, mu_s_min));
+  return scattering_mu_s_axis(bottom_radius, top_radius, mu_s_min).x(mu_s);
 }
 
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x) {
@@ -198,7 +206,12 @@ double ray_length_factor(double bottom_radius, double top_radius, double d) {
   // below x = 1/4 its series to x^7 (relative error under x^7 / 8! = 1.5e-9), above it the
   // float exp4 (relative error 3e-7 against 1 - e^-x > 0.22: the float texels' own). Bake and
   // lookup share this function, so its error cancels.
-  if (x < 0.25) return x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0 * (1.0 - x / 6.0 * (1.0 - x / 7.0))))));
+  // (Multiplied by the reciprocals: the compiler keeps a division by 3, 5, 6 or 7 exact, and
+  // five in a row were a chain of some 70 cycles.)
+  if (x < 0.25) {
+    constexpr double k3 = 1.0 / 3.0, k5 = 1.0 / 5.0, k6 = 1.0 / 6.0, k7 = 1.0 / 7.0;
+    return x * (1.0 - x * 0.5 * (1.0 - x * k3 * (1.0 - x * 0.25 * (1.0 - x * k5 * (1.0 - x * k6 * (1.0 - x * k7))))));
+  }
   const detail::Float4 e = detail::exp4(detail::Float4{static_cast<float>(-std::min(x, 100.0)), 0.0f, 0.0f, 0.0f});
   return 1.0 - static_cast<double>(e[0]);
 }

@@ -59,7 +59,7 @@ ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std
   if (quantities_.empty() || quantities_.size() > 4) throw Error("scattering LUT: 1 to 4 quantities");
   log_texels_ = floored_logs(texels_, quantities_.size() * 3);
   log_texels_.resize(log_texels_.size() + 4, 0.0f);  // padding for the lookup's four-wide loads
-  mu_s_a_min_ = scattering_mu_s_a(domain_.bottom_radius, domain_.top_radius, domain_.mu_s_min);
+  mu_s_axis_ = scattering_mu_s_axis(domain_.bottom_radius, domain_.top_radius, domain_.mu_s_min);
   const double R_g = domain_.bottom_radius;
   rho_min_ = safe_sqrt((domain_.r_min - R_g) * (domain_.r_min + R_g));
   rho_max_ = safe_sqrt((domain_.r_max - R_g) * (domain_.r_max + R_g));
@@ -132,10 +132,7 @@ ScatteringLut::RayWeights ScatteringLut::ray_weights(const RadiusWeights& at, do
 }
 
 ScatteringLut::SunWeights ScatteringLut::sun_weights(double mu_s) const {
-  const double R_g = domain_.bottom_radius, R_t = domain_.top_radius;
-  const AxisWeight ws =
-      axis_weight(scattering_x_mu_s_from_a(scattering_mu_s_a(R_g, R_t, shell_h_, mu_s), mu_s_a_min_) * (sizes_.mu_s - 1), 0,
-                  sizes_.mu_s - 1);
+  const AxisWeight ws = axis_weight(mu_s_axis_.x(mu_s) * (sizes_.mu_s - 1), 0, sizes_.mu_s - 1);
   return {ws.i0, ws.i1, static_cast<float>(ws.w)};
 }
 

@@ -91,11 +91,16 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 //    towards the sun, a = (d - d_min) / (H - d_min), A the same for mu_s_min,
 //    x = max(1 - a / A, 0) / (1 + a).
 double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s);
-// The same from a = scattering_mu_s_a(mu_s) and A = scattering_mu_s_a(mu_s_min), for a table that
-// keeps A.
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s);
-double scattering_mu_s_a(double bottom_radius, double top_radius, double H, double mu_s);  // H kept by the caller
-double scattering_x_mu_s_from_a(double a, double A);
+// The same with the table's constants taken once: a lookup is left one square root and one
+// division (the three it had were a tenth of a sky pixel's cost).
+struct ScatteringMuSAxis {
+  double bottom_radius = 0.0, top_radius = 0.0;
+  double d_min = 0.0, per_metre = 0.0;  // R_t - R_g, and 1 / (H - d_min)
+  double per_a_min = 0.0;               // 1 / A
+  double x(double mu_s) const;
+};
+ScatteringMuSAxis scattering_mu_s_axis(double bottom_radius, double top_radius, double mu_s_min);
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x_mu_s);
 // nu, as the view's azimuth about the zenith relative to the sun: x = (1 - cos phi) / 2 with
 //    nu = mu mu_s + sqrt((1 - mu^2)(1 - mu_s^2)) cos phi, so every slice lies inside the range of

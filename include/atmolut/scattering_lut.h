@@ -121,7 +121,7 @@ class ScatteringLut {
   bool normalized_ = true;
   // The blended logs of the values (3 per quantity).
   void blend(const RayWeights& ray, const SunWeights& sun, double mu_s, double nu, float (&logs)[12]) const;
-  double mu_s_a_min_ = 1.0;  // scattering_mu_s_a(mu_s_min), kept: a lookup would take two square roots for it
+  ScatteringMuSAxis mu_s_axis_;  // its constants kept: a lookup would take two square roots and two divisions for them
   double rho_min_ = 0.0, rho_max_ = 0.0, shell_h_ = 0.0;  // rho at r_min and r_max, and H: square roots kept
 };
 
