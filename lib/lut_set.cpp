@@ -282,10 +282,14 @@ namespace {
 // where in twilight the sun's cosine sweeps across texels over which the light falls by
 // decades; with 32, earth's 72 Monte Carlo views measured p95 1.3 %, max 2.8 %, with 64 0.85 %
 // and 1.7 % (mars 4.1 and 4.8 %, 2.1 and 7.0 %), measured before the density's azimuthal
-// series. Storing the result at 32 loses nothing more (kMultipleTableGrid; with the series, 64
-// stored texels measured mars p95 1.78 % against 1.73 %).
+// series. The stored table (kMultipleTableGrid) keeps the 64: at 32 its own interpolation,
+// against the same orders stored on 128 x 256 (mu_s x mu), measured p95 0.65 %, p99 1.2 %, max
+// 2.4 % of the sky on 6000 mars views (a third in the horizon band, a third in twilight), at 64
+// 0.14 %, 0.34 % and 0.97 % (48: 0.23 %, 0.53 %, 1.2 %); mars's ground views in daylight near the
+// horizon had order 2 1.2 % low. 64 view texels instead of 128 (the same bytes) measured p99
+// 3.2 %, max 9.4 % there: the horizon band needs them.
 constexpr ScatteringSizes kOrdersGrid{8, 64, 128, 32};
-constexpr ScatteringSizes kMultipleTableGrid{8, 32, 128, 32};
+constexpr ScatteringSizes kMultipleTableGrid{8, 64, 128, 32};
 constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};
 constexpr int kTransferMuS = 32, kTransferR = 32;
 

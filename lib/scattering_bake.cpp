@@ -29,7 +29,7 @@ constexpr int kRayNodes = 8;
 
 // The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
 // and zenith nodes above and below the horizon.
-constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 8;
+constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 16;
 // Azimuths on which order 2's and 3's peaked light is taken (see the density), and the fast
 // mode's order 1 Mie light.
 constexpr int kPeakedAzimuths = 4 * kDensityAzimuths;
@@ -1066,13 +1066,20 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   };
   // The density's directions at each radius of the table, and the Mie phase function between
   // their rings and the table's views there (the same for every order).
-  // 12 zenith nodes above the horizon, 8 below, 24 azimuths. The Mie forward peak of the light
+  // 12 zenith nodes above the horizon, 16 below, 24 azimuths. The Mie forward peak of the light
   // arriving at a point (mars's dust: g = 0.85, some 10 degrees wide) against the view's phase
   // function needs the azimuths: with 16, the orders 2..3 of a horizontal view at mars's ground
   // towards the sun came out 3.6 % low (7.5 % with the sun set 6 degrees), with 24 2.0 % (3.1 %).
   // The sky's 12: from a point in the planet's shadow, the light of order 1 arrives in a ring
   // about a degree thick just above the horizon towards the sun; with 8, mars's worst view (12.8
   // km, 7 degrees down towards a sun set 6 degrees) was 8 % too bright in blue, with 12 under 3 %.
+  // The ground's 16: from a point in the shadow the light from just below the horizon comes from
+  // the lit air and ground near the terminator, as sharp in zenith. Mars's nadir view from 12.8
+  // km with the sun 6 degrees down, orders 1 + 2 over a black ground, against a converged direct
+  // quadrature: 8 nodes +3.5 % in blue, 12 +1.1 %, 16 +0.5 %, 24 and 32 +0.3 % (48 in the sky
+  // instead: +3.1 %). On the 72 mars views (Monte Carlo at 0.5 %, the two darkest nadir views at
+  // 0.15 %) p95 1.50 % -> 1.28 %, max 2.03 % -> 1.66 % (with kMultipleTableGrid's 64 sun texels, 1.25 %
+  // and 1.50 %; the two took earth's 4-order bake from 15.2 s to 16.7 s, medians of 3).
   // cos(m phi_k) on the density's azimuths and on the peaked light's: the same for every texel.
   auto cosine_table = [](int harmonics, int count) {
     std::vector<double> t(size_t(harmonics) * count);

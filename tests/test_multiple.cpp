@@ -146,6 +146,9 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 #ifdef ATMOLUT_LONG_TESTS
 // fast's bounds: its figures against cached 0.5 % (earth) and 1 % (mars) runs, p95 3.1 % and
 // 23.9 %, max 17.2 % and 49.8 %, plus that noise.
+// exact's: against 0.5 % runs (at least 2^20 paths; mars's two darkest nadir views to 0.15 %),
+// earth p95 0.74 %, max 1.4 %, mars 1.25 % and 1.5 % (mars's bounds are the earlier code's: the
+// long label was not rerun since, and its darkest views can come out low).
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.035, 0.18}, Bounds{"mars", 0.019, 0.025, 0.25, 0.52},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
@@ -161,7 +164,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // ground and the transfer's suns over [-1, 1]; 8.1e-2 and
 // 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
 // scattering and order 1's light taken isotropic too, 0.18 and 0.58 with Hillaire's geometric
-// series besides); mars exact p95 3.0e-2 max 7.1e-2 (2.8e-2 and 6.9e-2 before the density per
+// series besides); mars exact p95 3.0e-2 max 6.0e-2 (3.0e-2 and 7.1e-2 with 8 density zenith nodes
+// below the horizon and 32 stored sun texels; 2.8e-2 and 6.9e-2 before the density per
 // unit scattering coefficient, within this noise: on 8 views against 0.2-0.4 % runs it took the
 // mean error from 0.96 % to 0.68 %, the largest from 2.5 % to 1.8 %; 4.3e-2 and 7.7e-2
 // with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
@@ -176,7 +180,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // to l = 2 only (order 1's Mie peak apart), too little for the forward peak of the later orders
 // in mars's dust and in twilight.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
-                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.046, 0.18}, Bounds{"mars", 0.031, 0.074, 0.235, 0.53}),
+                         ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.046, 0.18}, Bounds{"mars", 0.031, 0.062, 0.235, 0.53}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #endif
 
@@ -234,7 +238,9 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
-// 1.5e-3, p95 1.7e-2 (max 4.0e-2, deep twilight; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
+// 1.4e-3, p95 2.1e-2 (max 4.0e-2, deep twilight) since exact's stored table has 64 sun texels
+// (with 32, whose own interpolation error, p99 1.2 %, partly cancelled fast's on its 16: 1.5e-3
+// and 1.7e-2; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
 // table's suns affine in mu_s; 1.6e-3 and 2.5e-2 before the orders' density
 // was kept per unit scattering coefficient; 1.8e-3 and 1.9e-2 with order 1's light on the
 // gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
@@ -244,14 +250,15 @@ TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
   const Quantiles q = fast_against_exact(p, "bright ground");
-  EXPECT_LE(q.p50, 0.0017);
-  EXPECT_LE(q.p95, 0.018);
+  EXPECT_LE(q.p50, 0.0016);
+  EXPECT_LE(q.p95, 0.022);
 }
 
 // Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
 // into the next through the light's first two moments, scatter as the true phase function does:
-// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.5e-3,
-// p95 9.5e-3 (max 3.9e-2, twilight; 1.7e-3 and 1.5e-2 with the transfer table's suns affine in
+// in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.7e-3,
+// p95 9.4e-3 (max 3.9e-2, twilight) against exact's table on 64 sun texels (1.5e-3 and 9.5e-3 on
+// 32; 1.7e-3 and 1.5e-2 with the transfer table's suns affine in
 // mu_s); 1.8e-3 and 2.0e-2 with order 1's light on the gather's
 // directions, 2.7e-3 and 2.6e-2 with the intermediate orders scattered isotropically too
 // (Hillaire 2020).
@@ -260,7 +267,7 @@ TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   p.mie.reset();
   p.ozone.reset();
   const Quantiles q = fast_against_exact(p, "rayleigh only");
-  EXPECT_LE(q.p50, 0.0016);
+  EXPECT_LE(q.p50, 0.0018);
   EXPECT_LE(q.p95, 0.0105);
 }
 
