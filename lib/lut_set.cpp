@@ -285,8 +285,8 @@ namespace {
 // series. The stored table (kMultipleTableGrid) keeps the 64: at 32 its own interpolation,
 // against the same orders stored on 128 x 256 (mu_s x mu), measured p95 0.65 %, p99 1.2 %, max
 // 2.4 % of the sky on 6000 mars views (a third in the horizon band, a third in twilight), at 64
-// 0.14 %, 0.34 % and 0.97 % (48: 0.23 %, 0.53 %, 1.2 %); mars's ground views in daylight near the
-// horizon had order 2 1.2 % low. 64 view texels instead of 128 (the same bytes) measured p99
+// 0.14 %, 0.34 % and 0.97 % (48: 0.23 %, 0.53 %, 1.2 %); order 2 of a mars ground view 3 degrees
+// above the horizon, sun 30 degrees, was 1.2 % lower at 32 than at 64. 64 view texels instead of 128 (the same bytes) measured p99
 // 3.2 %, max 9.4 % there: the horizon band needs them.
 constexpr ScatteringSizes kOrdersGrid{8, 64, 128, 32};
 constexpr ScatteringSizes kMultipleTableGrid{8, 64, 128, 32};

@@ -239,8 +239,8 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
 // 1.4e-3, p95 2.1e-2 (max 4.0e-2, deep twilight) since exact's stored table has 64 sun texels
-// (with 32, whose own interpolation error, p99 1.2 %, partly cancelled fast's on its 16: 1.5e-3
-// and 1.7e-2; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
+// (with 32, whose own interpolation error, p99 1.2 % on mars's views, partly cancelled fast's on
+// its 16: 1.5e-3 and 1.7e-2; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
 // table's suns affine in mu_s; 1.6e-3 and 2.5e-2 before the orders' density
 // was kept per unit scattering coefficient; 1.8e-3 and 1.9e-2 with order 1's light on the
 // gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
