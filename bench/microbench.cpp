@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <atmolut/atmolut.h>
+#include <atmolut/references.h>
 
 using namespace atmolut;
 

@@ -1,8 +1,10 @@
-# atmolut::atmolut: the core (GLM only in its interface). nlohmann_json is header-only and used
-# privately to read configurations; it is not needed by code that links the installed library.
+# atmolut::atmolut: the core an engine links (GLM only in its interface): the model, the bake and
+# the evaluation. nlohmann_json is header-only and used privately to read configurations; it is
+# not needed by code that links the installed library.
 add_library(atmolut
-  geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp
-  parametrization.cpp optical_depth_lut.cpp scattering_lut.cpp scattering_bake.cpp half_float.cpp lut_set.cpp reference.cpp monte_carlo.cpp methods.cpp accuracy.cpp)
+  geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp parametrization.cpp
+  optical_depth_lut.cpp scattering_lut.cpp half_float.cpp phase_kernels.cpp atmosphere.cpp evaluation.cpp lut_set.cpp
+  scattering_bake.cpp bake.cpp)
 add_library(atmolut::atmolut ALIAS atmolut)
 target_include_directories(atmolut PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -11,6 +13,15 @@ target_link_libraries(atmolut PUBLIC glm::glm Threads::Threads
 target_compile_features(atmolut PUBLIC cxx_std_20)
 set_target_properties(atmolut PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME atmolut)
 install(TARGETS atmolut EXPORT atmolutTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# atmolut::reference: the truth the LUTs are measured against, kept out of the core: converged
+# quadrature, the Monte Carlo, the direct methods (seed, raymarch) and the accuracy ray sets.
+add_library(atmolut_reference reference.cpp monte_carlo.cpp methods.cpp accuracy.cpp)
+add_library(atmolut::reference ALIAS atmolut_reference)
+target_link_libraries(atmolut_reference PUBLIC atmolut PRIVATE $<BUILD_INTERFACE:atmolut_warnings>)
+set_target_properties(atmolut_reference PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME reference)
+install(TARGETS atmolut_reference EXPORT atmolutTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # atmolut::exr: baked files (OpenEXR) and their manifest. Separate so that an engine that bakes

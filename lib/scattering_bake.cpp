@@ -22,11 +22,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Gauss-Legendre points per monotone piece of a ray. Single scattering is cut at the shadow's
-// edges and the closest approach, so each piece's integrand is smooth; 8 points per piece keep
-// the quadrature well below the table's interpolation error (measured in test_scattering).
-constexpr int kRayNodes = 8;
-
 // The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
 // and zenith nodes above and below the horizon.
 constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 16;
@@ -35,18 +30,6 @@ constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGroun
 constexpr int kPeakedAzimuths = 4 * kDensityAzimuths;
 // The fast mode's later orders' gather: zenith nodes above and below the horizon, azimuths.
 constexpr int kGatherZenith = 8, kGatherAzimuths = 6;
-
-const GaussLegendre& ray_rule() {
-  static const GaussLegendre rule(kRayNodes);
-  return rule;
-}
-
-Rgb scattering_coefficient(const AtmosphereParams& params, const Columns& densities) {
-  Rgb s(0.0);
-  if (params.rayleigh) s += params.rayleigh->scattering * densities[ComponentId::rayleigh];
-  if (params.mie) s += params.mie->scattering * densities[ComponentId::mie];
-  return s;
-}
 
 
 // Gauss-Legendre directions over the sphere, split at the horizon of radius r so that no node
@@ -127,28 +110,6 @@ double table_nu(const ScatteringSizes& sizes, double mu, double mu_s, int nu_i) 
   return scattering_nu_from_x(mu, mu_s, double(nu_i) / (sizes.nu - 1));
 }
 
-// Nodes over the whole ray with what does not depend on the sun: radius, scattering
-// coefficient and transmittance back to the start.
-struct CachedNode {
-  double t, weight, r_t;
-  Rgb scattering, to_start;
-  Columns densities;
-};
-void cache_ray_nodes(const LutSet& base, double r, double mu, double d, bool hits, std::vector<CachedNode>& out) {
-  const AtmosphereParams& p = base.params();
-  thread_local std::vector<RayNode> nodes;
-  nodes.clear();
-  out.clear();
-  add_graded_ray_nodes(p, r, mu, 0.0, d, ray_rule(), nodes, true);
-  const OpticalDepthLut& od = base.optical_depth();
-  const Columns start = od.ray_start_column(r, mu, hits);
-  for (const RayNode& n : nodes) {
-    const double r_t = radius_at(r, mu, n.t);
-    const Columns densities = densities_at_altitude(p, r_t - p.bottom_radius);
-    out.push_back({n.t, n.weight, r_t, scattering_coefficient(p, densities),
-                   base.transmittance_of(od.column_along_from(start, r, mu, n.t, hits)), densities});
-  }
-}
 
 // Ground irradiance per unit solar irradiance as a function of mu_s, sampled at K points over [-1, 1].
 constexpr int kGroundMuS = 256;
@@ -236,281 +197,9 @@ MieAzimuthKernel::MieAzimuthKernel(const Component& mie, const std::vector<doubl
   }
 }
 
-PhaseProductKernel::PhaseProductKernel(const std::vector<const Component*>& factors) {
-  constexpr int kMaxOrder = 2000;
-  std::vector<double> product(kMaxOrder + 1, 1.0);
-  for (const Component* f : factors) {
-    const std::vector<double> m = phase_moments(*f, kMaxOrder);
-    for (int l = 0; l <= kMaxOrder; ++l) product[l] *= m[l];
-  }
-  for (int l = 0; l <= kMaxOrder; ++l) {
-    const double c = (2.0 * l + 1.0) / (4.0 * kPi) * product[l];
-    coefficients_.push_back(c);
-    if (l > 2 && std::abs(c) < 1e-9 * coefficients_[0]) {
-      converged_ = true;
-      break;
-    }
-  }
-}
-
-double PhaseProductKernel::operator()(double x) const {
-  double p0 = 1.0, p1 = x, k = coefficients_.empty() ? 0.0 : coefficients_[0];
-  if (coefficients_.size() > 1) k += coefficients_[1] * x;
-  for (size_t i = 1; i + 1 < coefficients_.size(); ++i) {
-    const double l = static_cast<double>(i);
-    const double p2 = ((2.0 * l + 1.0) * x * p1 - l * p0) / (l + 1.0);
-    k += coefficients_[i + 1] * p2;
-    p0 = p1;
-    p1 = p2;
-  }
-  return std::max(k, 0.0);
-}
-
-std::vector<double> phase_moments(const Component& phase, int max_order) {
-  std::vector<double> m(max_order + 1, 0.0);
-  if (phase.phase == PhaseKind::rayleigh) {  // 1/(4 pi) (1 + P_2 / 2): p_0 = 1, p_2 = 1/10
-    m[0] = 1.0;
-    if (max_order >= 2) m[2] = 0.1;
-    return m;
-  }
-  // Gauss-Legendre in u with c = 1 - 2 u^2 (dense at the forward peak): 256 panels of 8 nodes.
-  static const GaussLegendre rule(8);
-  constexpr int kPanels = 256;
-  for (int i = 0; i < kPanels; ++i) {
-    for (size_t k = 0; k < rule.nodes.size(); ++k) {
-      const double u = (i + 0.5 * (1.0 + rule.nodes[k])) / kPanels;
-      const double c = 1.0 - 2.0 * u * u;
-      const double f = component_phase(phase, c) * (0.5 * rule.weights[k] / kPanels) * 4.0 * u * 2.0 * kPi;
-      double p0 = 1.0, p1 = c;
-      m[0] += f;
-      if (max_order >= 1) m[1] += f * c;
-      for (int l = 1; l < max_order; ++l) {
-        const double p2 = ((2.0 * l + 1.0) * c * p1 - l * p0) / (l + 1.0);
-        m[l + 1] += f * p2;
-        p0 = p1;
-        p1 = p2;
-      }
-    }
-  }
-  return m;
-}
-
-const MieMieKernel& mie_mie_kernel_table(const Component& mie) {
-  // One table per phase function, kept for the program's life: a LutSet holds a pointer to its
-  // own, and a lookup then skips this search and its lock.
-  static std::mutex mutex;
-  static std::vector<std::unique_ptr<MieMieKernel>> tables;
-  std::lock_guard<std::mutex> lock(mutex);
-  for (const auto& t : tables)
-    if (t->kind == mie.phase && t->g == mie.g) return *t;
-  auto t = std::make_unique<MieMieKernel>();
-  t->kind = mie.phase;
-  t->g = mie.g;
-  const PhaseProductKernel kernel(mie, mie);
-  for (int i = 0; i <= MieMieKernel::kIntervals; ++i) {
-    const double s = double(i) / MieMieKernel::kIntervals;
-    t->k.push_back(kernel(1.0 - 2.0 * s * s));
-  }
-  tables.push_back(std::move(t));
-  return *tables.back();
-}
-
-double MieMieKernel::operator()(double nu) const {
-  const double x = std::clamp(std::sqrt(std::max(0.0, 0.5 * (1.0 - nu))), 0.0, 1.0) * kIntervals;
-  const int i0 = std::min(static_cast<int>(x), kIntervals - 1);
-  const double w = x - i0;
-  return k[i0] * (1.0 - w) + k[i0 + 1] * w;
-}
-
-double mie_mie_kernel(const Component& mie, double nu) {
-  thread_local const MieMieKernel* last = nullptr;
-  if (!last || last->kind != mie.phase || last->g != mie.g) last = &mie_mie_kernel_table(mie);
-  return (*last)(nu);
-}
-
 double geometric_tail_factor(double last_sum, double before_sum) {
   const double q = before_sum > 0.0 ? std::clamp(last_sum / before_sum, 0.0, 0.99) : 0.0;
   return q / (1.0 - q);
-}
-
-bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r_end) {
-  // The band: the sun's cosine below 0.15 (8.6 degrees above the local horizontal) at the start,
-  // the end or the closest approach of the segment. There a 4D table cannot follow the light: it
-  // falls by decades as the sun sets and the shadow's edge sweeps along the ray. (Any point
-  // behind the terminator is inside: r mu_s + t nu, the sun's height times r_t, is linear in t,
-  // so it is negative somewhere on the segment only if it is at an end. The cylinder test this
-  // used to make as well could never decide.)
-  constexpr double kMuSTwilight = 0.15;
-  double min_mu_s = std::min(mu_s, mu_s_at(r, mu_s, nu, d, r_end >= 0.0 ? r_end : radius_at(r, mu, d)));
-  const double t_c = -r * mu;
-  if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
-  return min_mu_s < kMuSTwilight;
-}
-
-Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& single, double nu) {
-  Rgb out(0.0);
-  if (params.rayleigh) out += single.rayleigh * rayleigh_phase(nu);
-  if (params.mie) out += single.mie * component_phase(*params.mie, nu);
-  return out;
-}
-
-void quantity_weights(const AtmosphereParams& params, const ScatteringLut& table, double nu, bool single, bool multiple,
-                      float (&weights)[4], const MieMieKernel* mie_mie) {
-  const auto& quantities = table.quantities();
-  for (size_t i = 0; i < quantities.size(); ++i) {
-    double w = 0.0;
-    switch (quantities[i]) {
-      case ScatteringQuantity::rayleigh: w = single ? rayleigh_phase(nu) : 0.0; break;
-      case ScatteringQuantity::mie: w = single ? component_phase(*params.mie, nu) : 0.0; break;
-      case ScatteringQuantity::multiple: w = multiple ? 1.0 : 0.0; break;
-      case ScatteringQuantity::multiple_mie:
-        w = multiple ? (mie_mie ? (*mie_mie)(nu) : mie_mie_kernel(*params.mie, nu)) : 0.0;
-        break;
-    }
-    weights[i] = static_cast<float>(w);
-  }
-}
-
-Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
-                   double nu, bool ray_hits_ground) {
-  float w[4];
-  quantity_weights(params, table, nu, true, true, w);
-  return table.lookup_weighted(table.ray_weights(r, mu, ray_hits_ground), table.sun_weights(mu_s), mu_s, nu, w);
-}
-
-PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
-                                             bool ray_hits_ground, bool share_at_kinks) {
-  PhaseFreeSingle out;
-  const AtmosphereParams& p = base.params();
-  if (!(d > 0.0) || (!p.rayleigh && !p.mie)) return out;
-  const double R_g = p.bottom_radius;
-  thread_local std::vector<double> cuts;
-  thread_local std::vector<RayNode> nodes;
-  cuts.assign({0.0, d});
-  // Integrate only the lit pieces: a quadrature across the shadow's edge would smear the step.
-  add_shadow_crossings(R_g, r, mu, mu_s, nu, d, cuts);
-  std::sort(cuts.begin(), cuts.end());
-  const OpticalDepthLut& od = base.optical_depth();
-  const Columns start = od.ray_start_column(r, mu, ray_hits_ground);
-  Rgb sr(0.0), sm(0.0);
-  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-    const double a = cuts[k], b = cuts[k + 1];
-    if (!(b > a)) continue;
-    const double tm = 0.5 * (a + b);
-    const double r_m = radius_at(r, mu, tm);
-    if (ray_intersects_ground(clamp_radius(r_m, R_g, p.top_radius), mu_s_at(r, mu_s, nu, tm, r_m), R_g)) continue;
-    nodes.clear();
-    add_graded_ray_nodes(p, r, mu, a, b, ray_rule(), nodes, share_at_kinks);
-    for (const RayNode& n : nodes) {
-      const double r_t = radius_at(r, mu, n.t);
-      const double r_c = clamp_radius(r_t, R_g, p.top_radius);
-      const double mu_s_t = mu_s_at(r, mu_s, nu, n.t, r_t);
-      if (ray_intersects_ground(r_c, mu_s_t, R_g)) continue;
-      const Columns path = od.column_to_top(r_c, mu_s_t) + od.column_along_from(start, r, mu, n.t, ray_hits_ground);
-      const Rgb t = base.transmittance_of(path) * n.weight;
-      const Columns dens = densities_at_altitude(p, r_t - R_g);
-      sr += t * dens[ComponentId::rayleigh];
-      sm += t * dens[ComponentId::mie];
-    }
-  }
-  if (p.rayleigh) out.rayleigh = sr * p.rayleigh->scattering;
-  if (p.mie) out.mie = sm * p.mie->scattering;
-  return out;
-}
-
-namespace {
-// transfer_source's parts that depend on the point only (taken once per node of a bake's ray).
-struct TransferPoint {
-  Rgb sigma[2];                 // Rayleigh's and Mie's scattering coefficients there (0 where unmodelled)
-  float gain1[2], gain2[2];     // 3 chi_1 and 15/2 chi_2 of each: the factors of the l = 1 and 2 terms
-  float v_z, v_sin;             // the view's cosine to the zenith there, and its sine
-};
-TransferPoint transfer_point(const LutSet& luts, const Columns& densities, double mu_v) {
-  const AtmosphereParams& p = luts.params();
-  TransferPoint t{};
-  const ComponentId ids[2] = {ComponentId::rayleigh, ComponentId::mie};
-  for (int i = 0; i < 2; ++i) {
-    const std::optional<Component>& c = i == 0 ? p.rayleigh : p.mie;
-    t.sigma[i] = c ? c->scattering * densities[ids[i]] : Rgb(0.0);
-    t.gain1[i] = float(3.0 * luts.phase_moments(ids[i]).chi1);
-    t.gain2[i] = float(7.5 * luts.phase_moments(ids[i]).chi2);
-  }
-  const double v_z = clamp_cosine(mu_v);
-  t.v_z = float(v_z);
-  t.v_sin = float(std::sqrt(std::max(1.0 - v_z * v_z, 0.0)));
-  return t;
-}
-// The view's horizontal component towards the sun, v_h, and the square of the rest, v_y^2, in
-// the point's frame: z up, h horizontal towards the sun (any horizontal where the sun is at the
-// zenith or nadir: the light is symmetric about z there), y the rest. In float, like the table's
-// texels.
-void view_in_frame(float v_z, float v_sin, double mu_s, double nu, float& v_h, float& v_y2) {
-  const float sun_horizontal2 = float(1.0 - mu_s * mu_s);
-  v_h = 0.0f;
-  if (sun_horizontal2 > 1e-12f) v_h = std::clamp(float(nu - v_z * mu_s) / std::sqrt(sun_horizontal2), -v_sin, v_sin);
-  v_y2 = std::max(v_sin * v_sin - v_h * v_h, 0.0f);
-}
-// Per channel, what Rayleigh (f[0]) and Mie (f[1]) scatter of light with `shape` towards the
-// view (v_z, v_h, v_y2), per unit Psi and scattering coefficient: max(1 + gain1 m.v + gain2 v.T.v, 0).
-// With without_peak, Mie's is that of the light less order 1's Mie light (shape.mie_peak of Psi,
-// with its own shape shape.peak_v): the same sum of that light, times its part, comes off
-// before the clamp.
-void shape_factors(const float (&gain1)[2], const float (&gain2)[2], float v_z, float v_h, float v_y2,
-                   const LightShape& shape, float (&f)[2][3], bool without_peak = false) {
-  const float zz = v_z * v_z - v_y2, hh = v_h * v_h - v_y2, zh = 2.0f * v_z * v_h;
-  // LightShape's layout: m_z, m_h, t_zz, t_hh, t_zh, 3 channels each; v.T.v with T traceless.
-  const auto m_v = [&](const float* s, int ch) { return s[ch] * v_z + s[3 + ch] * v_h; };
-  const auto t_vv = [&](const float* s, int ch) { return s[6 + ch] * zz + s[9 + ch] * hh + s[12 + ch] * zh; };
-  for (int ch = 0; ch < 3; ++ch) {
-    const float m = m_v(shape.v, ch), t = t_vv(shape.v, ch);
-    f[0][ch] = std::max(1.0f + gain1[0] * m + gain2[0] * t, 0.0f);
-    const float rho = without_peak ? shape.mie_peak[ch] : 0.0f;
-    const float m_rest = without_peak ? m - rho * m_v(shape.peak_v, ch) : m;
-    const float t_rest = without_peak ? t - rho * t_vv(shape.peak_v, ch) : t;
-    f[1][ch] = std::max(1.0f - rho + gain1[1] * m_rest + gain2[1] * t_rest, 0.0f);
-  }
-}
-Rgb transfer_source_at(const TransferPoint& t, const Rgb& psi, const LightShape* shape, double mu_s, double nu,
-                       Rgb* mie_peak) {
-  if (mie_peak) *mie_peak = Rgb(0.0);
-  if (!shape) return (t.sigma[0] + t.sigma[1]) * psi;
-  float v_h, v_y2, f[2][3];
-  view_in_frame(t.v_z, t.v_sin, mu_s, nu, v_h, v_y2);
-  // Order 1's Mie light, held apart (LightShape::mie_peak), scatters by Mie through the whole
-  // Mie-by-Mie kernel K(nu), applied by the caller (as if that light were a constant times the
-  // Mie phase about the sun); the l <= 2 sum takes Mie's scattering of the rest of the light.
-  const bool peaked = mie_peak && (shape->mie_peak[0] > 0.0f || shape->mie_peak[1] > 0.0f || shape->mie_peak[2] > 0.0f);
-  shape_factors(t.gain1, t.gain2, t.v_z, v_h, v_y2, *shape, f, peaked);
-  Rgb out(0.0);
-  for (int ch = 0; ch < 3; ++ch) out[ch] = psi[ch] * (t.sigma[0][ch] * f[0][ch] + t.sigma[1][ch] * f[1][ch]);
-  // Phase-free, per unit K (per steradian): 4 pi times the peak's sphere mean.
-  if (peaked)
-    for (int ch = 0; ch < 3; ++ch) (*mie_peak)[ch] = 4.0 * kPi * psi[ch] * shape->mie_peak[ch] * t.sigma[1][ch];
-  return out;
-}
-}  // namespace
-
-Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
-                    double mu_s, double nu, Rgb* mie_peak) {
-  return transfer_source_at(transfer_point(luts, densities, mu_v), psi, shape, mu_s, nu, mie_peak);
-}
-
-Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
-                                double nu, double d, bool ray_hits_ground) {
-  thread_local std::vector<CachedNode> cached;
-  cache_ray_nodes(base, r, mu, d, ray_hits_ground, cached);
-  Rgb ms(0.0);
-  for (const CachedNode& n : cached) {
-    const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
-    LightShape shape;
-    const Rgb psi = transfer.lookup(transfer.radius_weights(n.r_t), mu_s_n, &shape);
-    Rgb peak;
-    Rgb j = transfer_source(base, psi, transfer.has_shape() ? &shape : nullptr, n.densities, mu_at(r, mu, n.t, n.r_t),
-                            mu_s_n, nu, &peak);
-    if (base.params().mie) j += peak * mie_mie_kernel(*base.params().mie, nu);
-    ms += j * n.to_start * n.weight;
-  }
-  return ms;
 }
 
 namespace {
@@ -562,9 +251,9 @@ double transfer_mu_s_min(const AtmosphereParams& params) {
   return 2.0 * dip >= 0.5 * kPi ? -1.0 : -std::sin(2.0 * dip);
 }
 
-SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options,
+SunAngleTable bake_multiple_transfer(const Atmosphere& atmosphere, int mu_s_texels, int r_texels, const BakeOptions& options,
                                      const TransferGrid& grid) {
-  const AtmosphereParams& p = base.params();
+  const AtmosphereParams& p = atmosphere.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius, mu_s_min = transfer_mu_s_min(p);
   const size_t texel_count = size_t(mu_s_texels) * r_texels;
   // What one texel x = (r, mu_s) gathers from the light of the order before: at the nodes y of
@@ -668,13 +357,13 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         const Direction& dir = dirs[k];
         const double nu = sun_nu(dir.mu, dir.sin_theta, dir.cos_phi, mu_s);
         const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
-        const PhaseFreeSingle single = phase_free_single_scattering(base, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
+        const PhaseFreeSingle single = phase_free_single_scattering(atmosphere, r, dir.mu, mu_s, nu, d, dir.hits_ground, true);
         pf_mie[k] = single.mie;
         Rgb lf(0.0);
         if (p.rayleigh && norm_r > 0.0) lf += single.rayleigh * (component_phase(*p.rayleigh, nu) / norm_r);
         if (dir.hits_ground) {
           const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
-          lf += base.transmittance_along(r, dir.mu, d, true) * base.transmittance_to_point_sun(R_g, mu_s_g) *
+          lf += atmosphere.transmittance_along(r, dir.mu, d, true) * atmosphere.transmittance_to_point_sun(R_g, mu_s_g) *
                 (std::max(mu_s_g, 0.0) / kPi) * p.ground_albedo;
         }
         add_light(lf, dir.mu, dir.sin_theta * dir.cos_phi, dir.weight, dir.hits_ground);
@@ -722,14 +411,14 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
         const double d = distance_to_nearest_boundary(r, dir.mu, R_g, R_t, dir.hits_ground);
         const double w = dir.weight / (4.0 * kPi), w_h = dir.sin_theta * dir.cos_phi;
         if (dir.hits_ground) {
-          const Rgb wg = base.transmittance_along(r, dir.mu, d, true) * (w / kPi) * p.ground_albedo;
+          const Rgb wg = atmosphere.transmittance_along(r, dir.mu, d, true) * (w / kPi) * p.ground_albedo;
           g.ground.push_back({{}, float(mu_s_at(r, mu_s, nu, d, R_g)), {float(wg.r), float(wg.g), float(wg.b)}});
         }
         const int ground_entry = dir.hits_ground ? int(g.ground.size()) - 1 : -1;
-        cache_ray_nodes(base, r, dir.mu, d, dir.hits_ground, cached);
+        cache_ray_nodes(atmosphere, r, dir.mu, d, dir.hits_ground, cached);
         for (const CachedNode& n : cached) {
           const double mu_s_n = mu_s_at(r, mu_s, nu, n.t, n.r_t);
-          const TransferPoint at = transfer_point(base, n.densities, mu_at(r, dir.mu, n.t, n.r_t));
+          const TransferPoint at = transfer_point(atmosphere, n.densities, mu_at(r, dir.mu, n.t, n.r_t));
           ShapedNode sn{layout.radius_weights(n.r_t), float(mu_s_n), {}, at.v_z, 0.0f, 0.0f};
           view_in_frame(at.v_z, at.v_sin, mu_s_n, nu, sn.v_h, sn.v_y2);
           ShapedNode se = sn;
@@ -763,7 +452,7 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
   std::vector<double> last_shaped = shaped, next_shaped(shaped.size());
   float gain1[2], gain2[2];
   {
-    const TransferPoint any = transfer_point(base, Columns{}, 1.0);
+    const TransferPoint any = transfer_point(atmosphere, Columns{}, 1.0);
     std::copy(any.gain1, any.gain1 + 2, gain1);
     std::copy(any.gain2, any.gain2 + 2, gain2);
   }
@@ -851,10 +540,10 @@ SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_
                        keep_peak ? kTransferQuantitiesWithPeak : kTransferQuantities);
 }
 
-ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
+ScatteringLut bake_scattering(const Atmosphere& atmosphere, const ScatteringDomain& domain, const ScatteringSizes& sizes,
                               const MultipleSource& multiple, const BakeOptions& options, const char* stage,
                               bool with_single) {
-  const AtmosphereParams& p = base.params();
+  const AtmosphereParams& p = atmosphere.params();
   const double R_g = p.bottom_radius;
   std::vector<ScatteringQuantity> quantities;
   if (with_single && p.rayleigh) quantities.push_back(ScatteringQuantity::rayleigh);
@@ -870,7 +559,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
   const int width = sizes.nu * sizes.mu_s;
   std::vector<float> texels(size_t(width) * sizes.r * sizes.mu * nq * 3);
   const int source_multiple = multiple.table ? multiple.table->quantity_index(ScatteringQuantity::multiple) : -1;
-  const OpticalDepthLut& od = base.optical_depth();
+  const OpticalDepthLut& od = atmosphere.optical_depth();
   parallel_for(sizes.r * sizes.mu, options, stage, [&](int y) {
     const TableRow row = table_row(domain, sizes, y);
     // The ray's nodes, densities and columns back to the camera do not depend on the sun: taken
@@ -899,8 +588,8 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
     std::vector<MsNode> ms_nodes;
     if (multiple.transfer)
       for (size_t k = 0; k < nodes.size(); ++k)
-        ms_nodes.push_back({base.transmittance_of(to_start[k]) * nodes[k].weight,
-                            transfer_point(base, dens[k], mu_at(row.r, row.mu, nodes[k].t, r_t[k])),
+        ms_nodes.push_back({atmosphere.transmittance_of(to_start[k]) * nodes[k].weight,
+                            transfer_point(atmosphere, dens[k], mu_at(row.r, row.mu, nodes[k].t, r_t[k])),
                             multiple.transfer->radius_weights(r_t[k])});
     const ScatteringLut::RayWeights source_row =
         multiple.table ? multiple.table->ray_weights(row.r, row.mu, row.hits_ground) : ScatteringLut::RayWeights{};
@@ -932,7 +621,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
         if (edge_inside[j]) continue;
         const double mu_s_t = mu_s_at(row.r, mu_s_of[j], nu_of[j], nodes[k].t, r_t[k]);
         if (ray_intersects_ground(od_rows[k].r, mu_s_t, R_g)) continue;
-        const Rgb t = base.transmittance_of(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]);
+        const Rgb t = atmosphere.transmittance_of(od.column_to_top(od_rows[k], mu_s_t) + to_start[k]);
         sr[j] += t * w_r;
         sm[j] += t * w_m;
       }
@@ -955,7 +644,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
       float* out = &texels[(size_t(y) * width + j) * nq * 3];
       PhaseFreeSingle single;
       if (with_single && edge_inside[j]) {
-        single = phase_free_single_scattering(base, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
+        single = phase_free_single_scattering(atmosphere, row.r, row.mu, mu_s, nu, row.d, row.hits_ground, true);
       } else if (with_single) {
         if (p.rayleigh) single.rayleigh = sr[j] * p.rayleigh->scattering;
         if (p.mie) single.mie = sm[j] * p.mie->scattering;
@@ -998,13 +687,13 @@ std::vector<Rgb> ground_irradiance(double bottom_radius, Radiance&& radiance) {
 
 }  // namespace
 
-ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDomain& domain,
+ScatteringLut bake_orders_of_scattering(const Atmosphere& atmosphere, const ScatteringDomain& domain,
                                         const ScatteringSizes& sizes, int orders, const BakeOptions& options,
                                         int& orders_done, SunAngleTable* transfer, int transfer_mu_s,
                                         int transfer_r) {
-  const AtmosphereParams& p = base.params();
+  const AtmosphereParams& p = atmosphere.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius;
-  const ScatteringLut single = bake_scattering(base, domain, sizes, {}, options, "orders of scattering: order 1");
+  const ScatteringLut single = bake_scattering(atmosphere, domain, sizes, {}, options, "orders of scattering: order 1");
   const int max_order = orders > 0 ? orders : 16;
   const size_t texel_count = size_t(sizes.nu) * sizes.mu_s * sizes.mu * sizes.r;
   const int width = sizes.nu * sizes.mu_s;
@@ -1015,7 +704,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   // E_0: direct sunlight on the ground (point sun); E_1: the single-scattered sky's.
   std::vector<Rgb> e_prev2(kGroundMuS), e_prev1;
   for (int j = 0; j < kGroundMuS; ++j)
-    e_prev2[j] = base.transmittance_to_point_sun(R_g, ground_mu_s(j)) * std::max(ground_mu_s(j), 0.0);
+    e_prev2[j] = atmosphere.transmittance_to_point_sun(R_g, ground_mu_s(j)) * std::max(ground_mu_s(j), 0.0);
   // Order 1 as the orders above read it: the table, except in the twilight band, where a 4D
   // table cannot follow the light (radiance_along integrates it directly there too): the
   // earth views' p95 against the Monte Carlo 3.8 % -> 3.5 %, max 6.5 % -> 5.7 %.
@@ -1023,7 +712,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   const int single_mie = single.quantity_index(ScatteringQuantity::mie);
   auto single_parts = [&](double r, double mu, double mu_s, double nu, bool hits) {
     const double d = distance_to_nearest_boundary(r, mu, R_g, R_t, hits);
-    if (near_shadow(r, mu, mu_s, nu, d)) return phase_free_single_scattering(base, r, mu, mu_s, nu, d, hits, true);
+    if (near_shadow(r, mu, mu_s, nu, d)) return phase_free_single_scattering(atmosphere, r, mu, mu_s, nu, d, hits, true);
     Rgb q[3];
     single.lookup(r, mu, mu_s, nu, hits, q);
     PhaseFreeSingle s;
@@ -1138,7 +827,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
       if (dir.hits_ground) {
         const double d = distance_to_bottom_boundary(r, dir.mu, R_g);
         const double mu_s_g = mu_s_at(r, mu_s, nu, d, R_g);
-        l += base.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
+        l += atmosphere.transmittance_along(r, dir.mu, d, true) * (p.ground_albedo / kPi) * ground_lookup(e_prev2, mu_s_g);
       }
       return l;
     };
@@ -1355,7 +1044,7 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
     parallel_for(sizes.r * sizes.mu, options, stage_l, [&](int y) {
       const TableRow row = table_row(domain, sizes, y);
       std::vector<CachedNode> cached;
-      cache_ray_nodes(base, row.r, row.mu, row.d, row.hits_ground, cached);
+      cache_ray_nodes(atmosphere, row.r, row.mu, row.d, row.hits_ground, cached);
       std::vector<ScatteringLut::RayWeights> at_node(cached.size());
       for (size_t k = 0; k < cached.size(); ++k)
         at_node[k] = density_table.ray_weights(cached[k].r_t, mu_at(row.r, row.mu, cached[k].t, cached[k].r_t), row.hits_ground);
@@ -1440,9 +1129,9 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
   return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
 }
 
-SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
+SunAngleTable bake_sky_irradiance(const Atmosphere& atmosphere, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
                                   int r_texels, const BakeOptions& options) {
-  const AtmosphereParams& p = base.params();
+  const AtmosphereParams& p = atmosphere.params();
   const double R_g = p.bottom_radius, R_t = p.top_radius;
   std::vector<float> texels(size_t(mu_s_texels) * r_texels * 3);
   parallel_for(r_texels, options, "sky irradiance", [&](int ri) {
@@ -1460,11 +1149,11 @@ SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radianc
   return SunAngleTable(SunAngleTableKind::sky_irradiance, R_g, R_t, mu_s_min, mu_s_texels, r_texels, std::move(texels));
 }
 
-SunAngleTable bake_sky_irradiance(const LutSet& base, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
+SunAngleTable bake_sky_irradiance(const Atmosphere& atmosphere, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
                                   int r_texels, const BakeOptions& options) {
-  const AtmosphereParams& p = base.params();
+  const AtmosphereParams& p = atmosphere.params();
   return bake_sky_irradiance(
-      base, [&](double r, double mu, double mu_s, double nu) { return table_radiance(p, table, r, mu, mu_s, nu, false); },
+      atmosphere, [&](double r, double mu, double mu_s, double nu) { return table_radiance(p, table, r, mu, mu_s, nu, false); },
       mu_s_min, mu_s_texels, r_texels, options);
 }
 

@@ -4,23 +4,12 @@
 #include <functional>
 #include <vector>
 
-#include "atmolut/lut_set.h"
+#include "atmolut/atmosphere.h"
 #include "atmolut/scattering_lut.h"
+#include "evaluation.h"
 
 namespace atmolut::detail {
 
-// Phase-free single scattering of the whole segment [0, d] of the ray (r, mu), sun at mu_s, nu:
-// beta_c * integral of rho_c T(camera, p) T(p, sun) over the lit part (point sun), unit solar
-// irradiance. Transmittances come from the optical-depth LUT of `base`. share_at_kinks: fewer
-// nodes across the ozone layer (add_graded_ray_nodes), for the bakes; the evaluation keeps the
-// full rule (the direct twilight path sets the single-scattering maximum error).
-struct PhaseFreeSingle {
-  Rgb rayleigh{0.0}, mie{0.0};
-};
-// The light itself: each component times its phase function at nu.
-Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& single, double nu);
-PhaseFreeSingle phase_free_single_scattering(const LutSet& base, double r, double mu, double mu_s, double nu, double d,
-                                             bool ray_hits_ground, bool share_at_kinks = false);
 
 // The lowest sun of a transfer table: twice as far below the horizon as the sun that sets for the
 // top of the atmosphere (earth: 15.7 degrees, mu_s -0.27; mars -0.41; a shell as thick as the
@@ -45,13 +34,9 @@ double transfer_mu_s_min(const AtmosphereParams& params);
 struct TransferGrid {
   int zenith_sky = 16, zenith_ground = 8, azimuths = 8;
 };
-SunAngleTable bake_multiple_transfer(const LutSet& base, int mu_s_texels, int r_texels, const BakeOptions& options,
+SunAngleTable bake_multiple_transfer(const Atmosphere& atmosphere, int mu_s_texels, int r_texels, const BakeOptions& options,
                                      const TransferGrid& grid = {});
 
-// Multiple scattering over [0, d] of a ray from the transfer table: the integral of T times
-// transfer_source, unit solar irradiance.
-Rgb integrate_multiple_transfer(const LutSet& base, const SunAngleTable& transfer, double r, double mu, double mu_s,
-                                double nu, double d, bool ray_hits_ground);
 
 // Where the multiple-scattering quantity of a 4D bake comes from.
 struct MultipleSource {
@@ -61,7 +46,7 @@ struct MultipleSource {
 
 // The 4D table over `domain` at `sizes`: rayleigh and mie where modelled (unless !with_single),
 // multiple (and multiple_mie) where a source is given.
-ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain, const ScatteringSizes& sizes,
+ScatteringLut bake_scattering(const Atmosphere& atmosphere, const ScatteringDomain& domain, const ScatteringSizes& sizes,
                               const MultipleSource& multiple, const BakeOptions& options, const char* stage,
                               bool with_single = true);
 
@@ -70,7 +55,7 @@ ScatteringLut bake_scattering(const LutSet& base, const ScatteringDomain& domain
 // (at most 16; past those, the rest as geometric_tail_factor times the 16th). orders_done reports the highest order computed. transfer (if not null) receives
 // the direction-averaged source of orders >= 2 per unit scattering coefficient over (r, mu_s),
 // the exact counterpart of Hillaire's Psi_ms, on a table of transfer_mu_s x transfer_r texels.
-ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDomain& domain,
+ScatteringLut bake_orders_of_scattering(const Atmosphere& atmosphere, const ScatteringDomain& domain,
                                         const ScatteringSizes& sizes, int orders, const BakeOptions& options,
                                         int& orders_done, SunAngleTable* transfer = nullptr, int transfer_mu_s = 32,
                                         int transfer_r = 32);
@@ -78,33 +63,12 @@ ScatteringLut bake_orders_of_scattering(const LutSet& base, const ScatteringDoma
 // Sky irradiance on a horizontal surface over (r, mu_s) from the radiance of every upward
 // direction (unit solar irradiance), or from a 4D table covering the shell.
 using SkyRadiance = std::function<Rgb(double r, double mu, double mu_s, double nu)>;
-SunAngleTable bake_sky_irradiance(const LutSet& base, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
+SunAngleTable bake_sky_irradiance(const Atmosphere& atmosphere, const SkyRadiance& radiance, double mu_s_min, int mu_s_texels,
                                   int r_texels, const BakeOptions& options);
-SunAngleTable bake_sky_irradiance(const LutSet& base, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
+SunAngleTable bake_sky_irradiance(const Atmosphere& atmosphere, const ScatteringLut& table, double mu_s_min, int mu_s_texels,
                                   int r_texels, const BakeOptions& options);
 
-// Legendre moments p_l = 2 pi int_{-1}^{1} P(c) P_l(c) dc, l = 0..max_order, of a component's phase
-// function (p_0 = 1; Henyey-Greenstein's are g^l).
-std::vector<double> phase_moments(const Component& phase, int max_order);
 
-// The integral over the sphere of the product of two phase functions, K(x) = int P_a(omega . v)
-// P_b(omega . s) d omega with x = v . s, by Funk-Hecke from their Legendre moments:
-// K(x) = sum_l (2l + 1) / (4 pi) p_l^a p_l^b P_l(x). The series converges like (g_a g_b)^l;
-// converged() is false past 2000 terms (g above about 0.99). For two Henyey-Greenstein
-// functions it is Henyey-Greenstein with g_a g_b. With more factors, the kernel of a chain of
-// scatterings: K_abc is the integral of P_a against K_bc.
-class PhaseProductKernel {
- public:
-  PhaseProductKernel() = default;
-  PhaseProductKernel(const Component& a, const Component& b) : PhaseProductKernel(std::vector<const Component*>{&a, &b}) {}
-  explicit PhaseProductKernel(const std::vector<const Component*>& factors);
-  bool converged() const { return converged_; }
-  double operator()(double x) const;
-
- private:
-  std::vector<double> coefficients_;
-  bool converged_ = false;
-};
 
 // The Mie phase function between rings of directions and views, as azimuthal Fourier
 // coefficients, for the orders of scattering's density. On a ring (zenith cosine mu_k) a light
@@ -129,18 +93,6 @@ class MieAzimuthKernel {
   int rings_, harmonics_;
   std::vector<double> c_;
 };
-// K(nu) of PhaseProductKernel(mie, mie), from a table of 1025 samples in sin(theta / 2) built
-// once per phase function (the evaluation multiplies the multiple_mie quantity by it).
-struct MieMieKernel {
-  static constexpr int kIntervals = 1024;
-  PhaseKind kind = PhaseKind::none;
-  double g = 0.0;
-  std::vector<double> k;  // kIntervals + 1 samples
-  double operator()(double nu) const;
-};
-// The table of this phase function, built on first use and never freed (references stay valid).
-const MieMieKernel& mie_mie_kernel_table(const Component& mie);
-double mie_mie_kernel(const Component& mie, double nu);
 
 // The rest of a series of orders past the last computed one, as a geometric series: the factor
 // q / (1 - q) that multiplies the last order, q the ratio of the last two orders' light summed
@@ -148,31 +100,7 @@ double mie_mie_kernel(const Component& mie, double nu);
 // where light is still arriving), capped at 0.99.
 double geometric_tail_factor(double last_sum, double before_sum);
 
-// Whether the segment [0, d] of the ray passes within the twilight band: the sun's cosine below
-// 0.15 at its start, end or closest approach (every point behind the terminator is inside).
-// r_end: the radius at d where the caller knows it (a whole ray ends on the top or the ground;
-// negative: taken here).
-bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r_end = -1.0);
 
-// The light of the orders that a point scatters towards a view (the fast mode's last
-// scattering, per unit solar irradiance and metre): sum over the scattering components of
-// sigma_c Psi [1 + 3 chi1_c m.v + 15/2 chi2_c v.T.v], clamped at 0 per component, with m and T
-// the light's shape (LightShape) and v the view in the frame (z, h, y) at the point: its
-// harmonics up to l = 2 through each phase function (Funk-Hecke), exact for Rayleigh, whose
-// phase has none above. Without a shape (nullptr), sigma_s Psi: isotropic (Hillaire 2020).
-// The phase moments are luts.phase_moments().
-// With mie_peak and a shape holding order 1's Mie light (LightShape::mie_peak), that light's Mie
-// scattering goes to *mie_peak instead, phase-free: to be multiplied by mie_mie_kernel(nu).
-Rgb transfer_source(const LutSet& luts, const Rgb& psi, const LightShape* shape, const Columns& densities, double mu_v,
-                    double mu_s, double nu, Rgb* mie_peak = nullptr);
 
-// The weights of a 4D table's quantities for ScatteringLut::lookup_weighted: their phase
-// functions at nu for its single scattering, its multiple scattering, or both (0 for the
-// others). mie_mie: the kernel's table where the caller holds it (else looked up).
-void quantity_weights(const AtmosphereParams& params, const ScatteringLut& table, double nu, bool single, bool multiple,
-                      float (&weights)[4], const MieMieKernel* mie_mie = nullptr);
-// Radiance of the 4D table for a view: phase functions applied, unit solar irradiance.
-Rgb table_radiance(const AtmosphereParams& params, const ScatteringLut& table, double r, double mu, double mu_s,
-                   double nu, bool ray_hits_ground);
 
 }  // namespace atmolut::detail

@@ -5,11 +5,11 @@ include(GoogleTest)
 # One binary per label; gtest_discover_tests gives each test case its own CTest entry.
 add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_reference.cpp test_query.cpp
   test_exr.cpp test_half.cpp test_lut_unit.cpp)
-target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
+target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::reference atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp test_monte_carlo.cpp test_multiple.cpp)
-target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
+target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut atmolut::reference GTest::gtest_main atmolut_warnings)
 # Some accuracy tests check internal quadratures on synthetic tables.
 target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
@@ -17,7 +17,7 @@ gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY
 # Tight Monte Carlo runs (minutes): ctest --preset long.
 add_executable(atmolut_long_tests test_monte_carlo.cpp test_multiple.cpp)
 target_compile_definitions(atmolut_long_tests PRIVATE ATMOLUT_LONG_TESTS)
-target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
+target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut atmolut::reference GTest::gtest_main atmolut_warnings)
 # Prefixed: test_multiple.cpp and test_monte_carlo.cpp are in both binaries, and CTest entries of
 # the same name share their properties (the long label took the accuracy entries out of CI).
 gtest_discover_tests(atmolut_long_tests TEST_PREFIX "long." PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)

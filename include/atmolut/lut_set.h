@@ -3,11 +3,9 @@
 // read them (the same formulas the shaders use).
 #include <optional>
 
+#include "atmolut/atmosphere.h"
 #include "atmolut/bake.h"
 #include "atmolut/geometry.h"
-#include "atmolut/optical_depth_lut.h"
-#include "atmolut/params.h"
-#include "atmolut/physics.h"
 #include "atmolut/scattering_lut.h"
 
 namespace atmolut {
@@ -32,34 +30,22 @@ namespace detail {
 struct MieMieKernel;
 }
 
-class LutSet {
+class LutSet;
+// Bakes every table the parameters' scene needs (lib/bake.cpp).
+LutSet bake(const AtmosphereParams& params, const BakeOptions& options = {});
+
+// The atmosphere's transmittance (Atmosphere) with the in-scatter tables baked for it.
+class LutSet : public Atmosphere {
  public:
   LutSet(AtmosphereParams params, OpticalDepthLut optical_depth, InScatterTables tables = {});
+  LutSet(Atmosphere atmosphere, InScatterTables tables = {});
 
-  const AtmosphereParams& params() const { return params_; }
-  const OpticalDepthLut& optical_depth() const { return optical_depth_; }
-  const Extinction& extinction() const { return extinction_; }
-  // exp(-optical depth) of columns looked up in the optical-depth table, in single precision like
-  // its texels (four at once, lib/fast_exp.h): what every transmittance of the evaluation and the
-  // bakes goes through. 0 below 1.6e-38.
-  Rgb transmittance_of(const Columns& columns) const;
   const std::optional<ScatteringLut>& scattering() const { return tables_.scattering; }
   const std::optional<ScatteringLut>& multiple() const { return tables_.multiple; }
   const std::optional<SunAngleTable>& irradiance() const { return tables_.irradiance; }
   const std::optional<SunAngleTable>& multiple_transfer() const { return tables_.multiple_transfer; }
   const BakeRecord& record() const { return tables_.record; }
-  // Legendre moments of each component's phase function (0 where unmodelled), taken once.
-  const PhaseMoments& phase_moments(ComponentId id) const { return phase_moments_[static_cast<int>(id)]; }
   BakeRecord& mutable_record() { return tables_.record; }
-
-  // Transmittance from (r, mu) to the top (a ray that does not hit the ground).
-  Rgb transmittance_to_top(double r, double mu) const;
-  // Transmittance over the first d metres of the ray (r, mu); ray_hits_ground decided once.
-  Rgb transmittance_along(double r, double mu, double d, bool ray_hits_ground) const;
-  // Transmittance from radius r to a point sun at mu_s: 0 in the planet's shadow.
-  Rgb transmittance_to_point_sun(double r, double mu_s) const;
-  // Transmittance to the sun averaged over its disk; the part below the horizon gives 0.
-  Rgb transmittance_to_sun(double r, double mu_s) const;
 
   // In-scattered radiance (all baked orders) and transmittance along an air segment: to the top
   // or the ground from the 4D table, or to a point on the ray (aerial perspective). A segment cut
@@ -73,9 +59,6 @@ class LutSet {
   // that misses the atmosphere gives radiance 0, transmittance 1).
   RadianceTransmittance sky(const ViewRay& ray, const glm::dvec3& planet_center = glm::dvec3(0.0),
                             bool include_multiple = true) const;
-  // Direct sunlight on a horizontal surface at radius r (disk-averaged transmittance, the part
-  // of the disk below the horizon hidden), in units of solar_irradiance.
-  Rgb sun_irradiance(double r, double mu_s) const;
   // Skylight on a horizontal surface at radius r (all baked orders).
   Rgb sky_irradiance(double r, double mu_s) const;
   // Whether radiance_along integrates this segment's single scattering directly (twilight, or a
@@ -122,26 +105,13 @@ class LutSet {
   }
 
  private:
+  friend LutSet bake(const AtmosphereParams& params, const BakeOptions& options);
   // The weights of a 4D table's quantities for lookup_weighted: their phase functions at nu for
   // its single scattering, its multiple scattering, or both (0 for the others).
   void quantity_weights(const ScatteringLut& table, double nu, bool single, bool multiple, float (&weights)[4]) const;
-  // transmittance_to_top from the optical-depth row at r and the ray's length d to the top, the
-  // columns taken as the texels' floats (transmittance_of's figures, without its doubles).
-  Rgb transmittance_to_top_at_distance(const OpticalDepthLut::RadiusRow& row, double d) const;
 
-  AtmosphereParams params_;
-  OpticalDepthLut optical_depth_;
-  Extinction extinction_;
-  // The same per component in single precision, four lanes (R, G, B, 0) each: transmittance_of's
-  // three multiply-adds.
-  alignas(16) float extinction_lanes_[kComponentCount][4] = {};
-  alignas(16) float channel_extinction_lanes_[4][4] = {};  // the same per channel of the optical-depth table
   InScatterTables tables_;
-  PhaseMoments phase_moments_[kComponentCount];
   const detail::MieMieKernel* mie_mie_ = nullptr;  // the multiple_mie quantity's kernel, where a table holds it
 };
-
-// Bakes every table the parameters' scene needs.
-LutSet bake(const AtmosphereParams& params, const BakeOptions& options = {});
 
 }  // namespace atmolut

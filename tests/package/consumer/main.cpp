@@ -1,6 +1,7 @@
 // A program outside the atmolut tree: bake, save, load and sample through the installed package.
 #include <atmolut/atmolut.h>
 #include <atmolut/exr.h>
+#include <atmolut/references.h>
 
 #include <cmath>
 #include <cstdio>
