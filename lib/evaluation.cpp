@@ -56,6 +56,13 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r
   return min_mu_s < kMuSTwilight;
 }
 
+SingleSource single_source(double r, double mu, double mu_s, double nu, double length, double full,
+                           bool ray_hits_ground, double bottom_radius, double top_radius) {
+  if (length < full * (1.0 - 1e-9)) return SingleSource::direct_segment;
+  return near_shadow(r, mu, mu_s, nu, full, ray_hits_ground ? bottom_radius : top_radius) ? SingleSource::direct_twilight
+                                                                                        : SingleSource::table;
+}
+
 Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& single, double nu) {
   Rgb out(0.0);
   if (params.rayleigh) out += single.rayleigh * rayleigh_phase(nu);

@@ -48,6 +48,14 @@ PhaseFreeSingle phase_free_single_scattering(const Atmosphere& atmosphere, doubl
 // negative: taken here).
 bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r_end = -1.0);
 
+// Where a segment's single scattering comes from: the 4D table answers a whole ray (to the top or
+// the ground) outside the twilight band; a ray in the band, or a segment cut short, is integrated
+// directly. The one place that decides it, for the evaluation and the bakes alike.
+enum class SingleSource { table, direct_twilight, direct_segment };
+// length: the segment's; full: the whole ray's (distance_to_nearest_boundary).
+SingleSource single_source(double r, double mu, double mu_s, double nu, double length, double full,
+                           bool ray_hits_ground, double bottom_radius, double top_radius);
+
 // transfer_source's parts that depend on the point only (taken once per node of a bake's ray).
 struct TransferPoint {
   Rgb sigma[2];                 // Rayleigh's and Mie's scattering coefficients there (0 where unmodelled)

@@ -100,8 +100,8 @@ bool LutSet::uses_direct_single(const AirSegment& seg) const {
   const double R_g = params().bottom_radius, R_t = params().top_radius;
   const double r = clamp_radius(seg.r, R_g, R_t);
   const double full = distance_to_nearest_boundary(r, seg.mu, R_g, R_t, seg.ray_hits_ground);
-  if (seg.length < full * (1.0 - 1e-9)) return true;
-  return detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, full, seg.ray_hits_ground ? R_g : R_t);
+  return detail::single_source(r, seg.mu, seg.mu_s, seg.nu, seg.length, full, seg.ray_hits_ground, R_g, R_t) !=
+         detail::SingleSource::table;
 }
 
 RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include_multiple) const {
@@ -118,26 +118,26 @@ RadianceTransmittance LutSet::radiance_along(const AirSegment& seg, bool include
           ? transmittance_to_top_at_distance(optical_depth().radius_row(r), full)
           : transmittance_along(r, seg.mu, d, seg.ray_hits_ground);
   if (!tables_.scattering) return out;
-  if (d >= full * (1.0 - 1e-9)) {
-    // (A whole ray ends on the ground or the top: its end radius is known.)
-    if (detail::near_shadow(r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground ? R_g : R_t)) {
-      // Twilight: the table's single scattering is replaced by a direct integration.
-      Rgb l = integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
+  Rgb l(0.0);
+  switch (detail::single_source(r, seg.mu, seg.mu_s, seg.nu, d, full, seg.ray_hits_ground, R_g, R_t)) {
+    case detail::SingleSource::table:
+      l = table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, include_multiple, full);
+      break;
+    case detail::SingleSource::direct_twilight:
+      // The table's single scattering replaced by a direct integration; its multiple kept.
+      l = integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
       if (include_multiple) l += table_multiple(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, full);
-      out.radiance = l * params().solar_irradiance;
-      return out;
-    }
-    out.radiance =
-        table_radiance(r, seg.mu, seg.mu_s, seg.nu, seg.ray_hits_ground, include_multiple, full) * params().solar_irradiance;
-    return out;
+      break;
+    case detail::SingleSource::direct_segment:
+      // Aerial perspective: the sources integrated along the segment. The difference of two
+      // table lookups, S(x) - T(x, x0) S(x0), cancels near the horizon and on short segments (a
+      // white stripe, negative light: Bruneton issue #26); the integration costs ~20
+      // transmittance lookups but is never negative and continuous across the horizon.
+      l = include_multiple ? integrate_sources(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground)
+                           : integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground);
+      break;
   }
-  // Aerial perspective: the sources integrated along the segment. The difference of two table
-  // lookups, S(x) - T(x, x0) S(x0), cancels near the horizon and on short segments (a white
-  // stripe, negative light: Bruneton issue #26); the integration costs ~20 transmittance
-  // lookups but is never negative and continuous across the horizon.
-  out.radiance = (include_multiple ? integrate_sources(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground)
-                                   : integrate_single(*this, r, seg.mu, seg.mu_s, seg.nu, d, seg.ray_hits_ground)) *
-                 params().solar_irradiance;
+  out.radiance = l * params().solar_irradiance;
   return out;
 }
 
@@ -175,7 +175,8 @@ RadianceTransmittance LutSet::SkyPass::radiance(const glm::dvec3& direction, boo
   const AirSegment seg = whole_ray_from(p_, r_, glm::normalize(direction), sun_, R_g, R_t);
   // What the table cannot answer (no air, twilight, no table) takes radiance_along's own path.
   if (!seg.in_air || !luts.tables_.scattering ||
-      detail::near_shadow(r_, seg.mu, seg.mu_s, seg.nu, seg.length, seg.ray_hits_ground ? R_g : R_t))
+      detail::single_source(r_, seg.mu, seg.mu_s, seg.nu, seg.length, seg.length, seg.ray_hits_ground, R_g, R_t) !=
+          detail::SingleSource::table)
     return luts.radiance_along(seg, include_multiple);
   RadianceTransmittance out;
   out.transmittance = seg.ray_hits_ground

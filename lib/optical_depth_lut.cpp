@@ -23,7 +23,7 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
       r_texels_(r_texels),
       channels_(std::move(channels)),
       texels_(std::move(texels)) {
-  shell_h_ = std::sqrt((top_radius_ - bottom_radius_) * (top_radius_ + bottom_radius_));
+  shell_h_ = horizon_distance(top_radius_, bottom_radius_);
   if (mu_texels_ < 2 || r_texels_ < 2) throw Error("optical-depth LUT: each axis needs at least 2 texels");
   if (channels_.size() > size_t(kComponentCount))
     throw Error("optical-depth LUT: " + std::to_string(channels_.size()) + " channels, at most one per component (" +
@@ -43,7 +43,7 @@ OpticalDepthLut::OpticalDepthLut(double bottom_radius, double top_radius, int mu
 OpticalDepthLut::RadiusRow OpticalDepthLut::radius_row(double r) const {
   RadiusRow row;
   row.r = clamp_radius(r, bottom_radius_, top_radius_);
-  row.rho = safe_sqrt((row.r - bottom_radius_) * (row.r + bottom_radius_));
+  row.rho = horizon_distance(row.r, bottom_radius_);
   row.mu_axis = transmittance_mu_axis(top_radius_, row.r, row.rho, shell_h_, mu_texels_);
   const double v = transmittance_v_from_rho(row.rho, shell_h_, r_texels_);
   // GL bilinear filtering with clamp-to-edge: texel i's centre is at (i + 0.5) / n.

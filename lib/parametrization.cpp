@@ -29,8 +29,8 @@ double transmittance_u_from_mu(double top_radius, double r, double rho, double H
 glm::dvec2 transmittance_uv_from_r_mu(double bottom_radius, double top_radius, double r, double mu,
                                       int mu_texels, int r_texels) {
   r = clamp_radius(r, bottom_radius, top_radius);
-  const double H = std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
-  const double rho = safe_sqrt((r - bottom_radius) * (r + bottom_radius));
+  const double H = horizon_distance(top_radius, bottom_radius);
+  const double rho = horizon_distance(r, bottom_radius);
   return {transmittance_u_from_mu(top_radius, r, rho, H, mu, mu_texels), transmittance_v_from_rho(rho, H, r_texels)};
 }
 
@@ -42,7 +42,7 @@ void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dv
                                 int r_texels, double& r, double& mu) {
   const double x_mu = std::clamp(unit_range_from_texcoord(uv.x, mu_texels), 0.0, 1.0);
   const double x_r = std::clamp(unit_range_from_texcoord(uv.y, r_texels), 0.0, 1.0);
-  const double H = std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
+  const double H = horizon_distance(top_radius, bottom_radius);
   const double rho = H * x_r;
   r = std::sqrt(rho * rho + bottom_radius * bottom_radius);
   const double d_min = top_radius - r;
@@ -59,16 +59,9 @@ void transmittance_r_mu_from_uv(double bottom_radius, double top_radius, glm::dv
 
 namespace atmolut {
 
-namespace {
-double shell_h(double bottom_radius, double top_radius) {
-  return std::sqrt((top_radius - bottom_radius) * (top_radius + bottom_radius));
-}
-double rho_of(double bottom_radius, double r) { return safe_sqrt((r - bottom_radius) * (r + bottom_radius)); }
-}  // namespace
-
 double scattering_x_r(const ScatteringDomain& domain, double r) {
-  return scattering_x_r_from_rho(rho_of(domain.bottom_radius, clamp_radius(r, domain.r_min, domain.r_max)),
-                                 rho_of(domain.bottom_radius, domain.r_min), rho_of(domain.bottom_radius, domain.r_max));
+  return scattering_x_r_from_rho(horizon_distance(clamp_radius(r, domain.r_min, domain.r_max), domain.bottom_radius),
+                                 horizon_distance(domain.r_min, domain.bottom_radius), horizon_distance(domain.r_max, domain.bottom_radius));
 }
 
 double scattering_x_r_from_rho(double rho, double rho_min, double rho_max) {
@@ -77,8 +70,8 @@ double scattering_x_r_from_rho(double rho, double rho_min, double rho_max) {
 }
 
 double scattering_r_from_x(const ScatteringDomain& domain, double x_r) {
-  const double rho_min = rho_of(domain.bottom_radius, domain.r_min);
-  const double rho_max = rho_of(domain.bottom_radius, domain.r_max);
+  const double rho_min = horizon_distance(domain.r_min, domain.bottom_radius);
+  const double rho_max = horizon_distance(domain.r_max, domain.bottom_radius);
   const double rho = rho_min + std::clamp(x_r, 0.0, 1.0) * (rho_max - rho_min);
   return clamp_radius(std::sqrt(rho * rho + domain.bottom_radius * domain.bottom_radius), domain.r_min, domain.r_max);
 }
@@ -86,9 +79,9 @@ double scattering_r_from_x(const ScatteringDomain& domain, double x_r) {
 double scattering_mu_index(double bottom_radius, double top_radius, double r, double mu, bool ray_hits_ground,
                            int mu_texels) {
   r = clamp_radius(r, bottom_radius, top_radius);
-  const double rho = rho_of(bottom_radius, r);
+  const double rho = horizon_distance(r, bottom_radius);
   const ScatteringRay ray = scattering_ray(bottom_radius, top_radius, r, rho, mu, ray_hits_ground);
-  return scattering_mu_index_from_distance(bottom_radius, top_radius, r, rho, shell_h(bottom_radius, top_radius), ray.d,
+  return scattering_mu_index_from_distance(bottom_radius, top_radius, r, rho, horizon_distance(top_radius, bottom_radius), ray.d,
                                            ray_hits_ground, mu_texels);
 }
 
@@ -126,8 +119,8 @@ double scattering_mu_index_from_distance(double bottom_radius, double top_radius
 double scattering_mu_from_index(double bottom_radius, double top_radius, double r, double mu_index, int mu_texels,
                                 bool& ray_hits_ground) {
   r = clamp_radius(r, bottom_radius, top_radius);
-  const double H = shell_h(bottom_radius, top_radius);
-  const double rho = rho_of(bottom_radius, r);
+  const double H = horizon_distance(top_radius, bottom_radius);
+  const double rho = horizon_distance(r, bottom_radius);
   const int half = mu_texels / 2;
   const double half_last = half - 1;
   if (mu_index < half) {
@@ -151,7 +144,7 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s) {
   const double d_min = top_radius - bottom_radius;
   const double d = distance_to_top_boundary(bottom_radius, clamp_cosine(mu_s), top_radius);
-  return (d - d_min) / (shell_h(bottom_radius, top_radius) - d_min);
+  return (d - d_min) / (horizon_distance(top_radius, bottom_radius) - d_min);
 }
 
 ScatteringMuSAxis scattering_mu_s_axis(double bottom_radius, double top_radius, double mu_s_min) {
@@ -159,7 +152,7 @@ ScatteringMuSAxis scattering_mu_s_axis(double bottom_radius, double top_radius, 
   axis.bottom_radius = bottom_radius;
   axis.top_radius = top_radius;
   axis.d_min = top_radius - bottom_radius;
-  axis.per_metre = 1.0 / (shell_h(bottom_radius, top_radius) - axis.d_min);
+  axis.per_metre = 1.0 / (horizon_distance(top_radius, bottom_radius) - axis.d_min);
   axis.per_a_min = 1.0 / scattering_mu_s_a(bottom_radius, top_radius, mu_s_min);
   return axis;
 }
@@ -175,7 +168,7 @@ double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_mi
 
 double scattering_mu_s_from_x(double bottom_radius, double top_radius, double mu_s_min, double x) {
   x = std::clamp(x, 0.0, 1.0);
-  const double H = shell_h(bottom_radius, top_radius);
+  const double H = horizon_distance(top_radius, bottom_radius);
   const double d_min = top_radius - bottom_radius;
   const double A = scattering_mu_s_a(bottom_radius, top_radius, mu_s_min);
   const double a = (A - x * A) / (1.0 + x * A);
@@ -244,8 +237,8 @@ double sun_angle_mu_s_index(double mu_s_min, double mu_s, int mu_s_texels) {
   return std::clamp(sun_angle_x_mu_s(mu_s_min, mu_s), 0.0, 1.0) * (mu_s_texels - 1);
 }
 double sun_angle_r_index(double bottom_radius, double top_radius, double r, int r_texels) {
-  const double H = shell_h(bottom_radius, top_radius);
-  return std::clamp(rho_of(bottom_radius, clamp_radius(r, bottom_radius, top_radius)) / H, 0.0, 1.0) * (r_texels - 1);
+  const double H = horizon_distance(top_radius, bottom_radius);
+  return std::clamp(horizon_distance(clamp_radius(r, bottom_radius, top_radius), bottom_radius) / H, 0.0, 1.0) * (r_texels - 1);
 }
 glm::dvec2 sun_angle_index(double bottom_radius, double top_radius, double mu_s_min, double r, double mu_s,
                            int mu_s_texels, int r_texels) {
@@ -256,7 +249,7 @@ void sun_angle_r_mu_s_from_index(double bottom_radius, double top_radius, double
                                  int mu_s_texels, int r_texels, double& r, double& mu_s) {
   const double x_mu_s = std::clamp(index.x / (mu_s_texels - 1), 0.0, 1.0);
   const double x_r = std::clamp(index.y / (r_texels - 1), 0.0, 1.0);
-  const double rho = x_r * shell_h(bottom_radius, top_radius);
+  const double rho = x_r * horizon_distance(top_radius, bottom_radius);
   r = clamp_radius(std::sqrt(rho * rho + bottom_radius * bottom_radius), bottom_radius, top_radius);
   mu_s = sun_angle_mu_s_from_x(mu_s_min, x_mu_s);
 }

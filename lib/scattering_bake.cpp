@@ -712,7 +712,8 @@ ScatteringLut bake_orders_of_scattering(const Atmosphere& atmosphere, const Scat
   const int single_mie = single.quantity_index(ScatteringQuantity::mie);
   auto single_parts = [&](double r, double mu, double mu_s, double nu, bool hits) {
     const double d = distance_to_nearest_boundary(r, mu, R_g, R_t, hits);
-    if (near_shadow(r, mu, mu_s, nu, d)) return phase_free_single_scattering(atmosphere, r, mu, mu_s, nu, d, hits, true);
+    if (single_source(r, mu, mu_s, nu, d, d, hits, R_g, R_t) != SingleSource::table)
+      return phase_free_single_scattering(atmosphere, r, mu, mu_s, nu, d, hits, true);
     Rgb q[3];
     single.lookup(r, mu, mu_s, nu, hits, q);
     PhaseFreeSingle s;

@@ -61,9 +61,9 @@ ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std
   log_texels_.resize(log_texels_.size() + 4, 0.0f);  // padding for the lookup's four-wide loads
   mu_s_axis_ = scattering_mu_s_axis(domain_.bottom_radius, domain_.top_radius, domain_.mu_s_min);
   const double R_g = domain_.bottom_radius;
-  rho_min_ = safe_sqrt((domain_.r_min - R_g) * (domain_.r_min + R_g));
-  rho_max_ = safe_sqrt((domain_.r_max - R_g) * (domain_.r_max + R_g));
-  shell_h_ = safe_sqrt((domain_.top_radius - R_g) * (domain_.top_radius + R_g));
+  rho_min_ = horizon_distance(domain_.r_min, R_g);
+  rho_max_ = horizon_distance(domain_.r_max, R_g);
+  shell_h_ = horizon_distance(domain_.top_radius, R_g);
 }
 
 int ScatteringLut::quantity_index(ScatteringQuantity q) const {
@@ -93,7 +93,7 @@ ScatteringLut::RadiusWeights ScatteringLut::radius_weights(double r) const {
   // changes halves.
   RadiusWeights out;
   out.r = clamp_radius(r, domain_.r_min, domain_.r_max);
-  out.rho = safe_sqrt((out.r - R_g) * (out.r + R_g));
+  out.rho = horizon_distance(out.r, R_g);
   out.mu_h = scattering_horizon_mu(R_g, out.r, out.rho);
   const AxisWeight wr = axis_weight(scattering_x_r_from_rho(out.rho, rho_min_, rho_max_) * (sizes_.r - 1), 0, sizes_.r - 1);
   out.r0 = wr.i0;

@@ -152,14 +152,11 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
   };
   row("lut", "4D table + direct twilight/segments", [&](const AirSegment& s) { return luts.radiance_along(s); });
   {
-    // The table alone: the subset of whole rays the 4D table answers (sun at least 6 degrees up
-    // along the ray), against the other methods on the same subset.
+    // The table alone: the subset of whole rays the 4D table answers (outside the twilight
+    // band), against the other methods on the same subset.
     std::vector<size_t> subset;
-    for (size_t i = 0; i < rays.size(); ++i) {
-      const AirSegment& s = rays[i];
-      const double full = distance_to_nearest_boundary(s.r, s.mu, params.bottom_radius, params.top_radius, s.ray_hits_ground);
-      if (s.length >= full * (1.0 - 1e-9) && !luts.uses_direct_single(s)) subset.push_back(i);
-    }
+    for (size_t i = 0; i < rays.size(); ++i)
+      if (!luts.uses_direct_single(rays[i])) subset.push_back(i);
     std::vector<RadianceTransmittance> results(subset.size());
     std::vector<double> times;
     for (int k = 0; k < std::max(o.repeats, 3); ++k) {

@@ -31,9 +31,14 @@ inline double clamp_radius(double r, double bottom_radius, double top_radius) {
   return std::clamp(r, bottom_radius, top_radius);
 }
 
+// Distance from radius r to the horizon of the sphere of radius `radius`, sqrt(r^2 - radius^2)
+// with the difference of squares factored (0 inside it): Bruneton 2017's rho at the ground, and
+// H, the horizon distance of the top seen from the ground, for (top_radius, bottom_radius).
+inline double horizon_distance(double r, double radius) { return safe_sqrt((r - radius) * (r + radius)); }
+
 inline double horizon_mu(double r, double bottom_radius) {
   if (r <= bottom_radius) return 0.0;
-  return -safe_sqrt((r - bottom_radius) * (r + bottom_radius)) / r;
+  return -horizon_distance(r, bottom_radius) / r;
 }
 
 // Discriminant of the ground intersection, r^2 mu^2 - (r^2 - R^2), with the difference of squares
