@@ -198,10 +198,7 @@ class Medium {
     for (int i = 0; i < count_; ++i)
       if (components_[i].scatters) {
         const MediumComponent& c = components_[i];
-        const double phase = c.phase == PhaseKind::rayleigh ? rayleigh_phase(nu)
-                             : c.phase == PhaseKind::cornette_shanks ? cornette_shanks_phase(nu, c.g)
-                                                                     : henyey_greenstein_phase(nu, c.g);
-        f += pc.scattering[i] * phase;
+        f += pc.scattering[i] * phase_function(c.phase, c.g, nu);
       }
     return f;
   }

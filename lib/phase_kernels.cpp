@@ -19,7 +19,7 @@ PhaseProductKernel::PhaseProductKernel(const std::vector<const Component*>& fact
   constexpr int kMaxOrder = 2000;
   std::vector<double> product(kMaxOrder + 1, 1.0);
   for (const Component* f : factors) {
-    const std::vector<double> m = phase_moments(*f, kMaxOrder);
+    const std::vector<double> m = legendre_moments(*f, kMaxOrder);
     for (int l = 0; l <= kMaxOrder; ++l) product[l] *= m[l];
   }
   for (int l = 0; l <= kMaxOrder; ++l) {
@@ -43,35 +43,6 @@ double PhaseProductKernel::operator()(double x) const {
     p1 = p2;
   }
   return std::max(k, 0.0);
-}
-
-std::vector<double> phase_moments(const Component& phase, int max_order) {
-  std::vector<double> m(max_order + 1, 0.0);
-  if (phase.phase == PhaseKind::rayleigh) {  // 1/(4 pi) (1 + P_2 / 2): p_0 = 1, p_2 = 1/10
-    m[0] = 1.0;
-    if (max_order >= 2) m[2] = 0.1;
-    return m;
-  }
-  // Gauss-Legendre in u with c = 1 - 2 u^2 (dense at the forward peak): 256 panels of 8 nodes.
-  static const GaussLegendre rule(8);
-  constexpr int kPanels = 256;
-  for (int i = 0; i < kPanels; ++i) {
-    for (size_t k = 0; k < rule.nodes.size(); ++k) {
-      const double u = (i + 0.5 * (1.0 + rule.nodes[k])) / kPanels;
-      const double c = 1.0 - 2.0 * u * u;
-      const double f = component_phase(phase, c) * (0.5 * rule.weights[k] / kPanels) * 4.0 * u * 2.0 * kPi;
-      double p0 = 1.0, p1 = c;
-      m[0] += f;
-      if (max_order >= 1) m[1] += f * c;
-      for (int l = 1; l < max_order; ++l) {
-        const double p2 = ((2.0 * l + 1.0) * c * p1 - l * p0) / (l + 1.0);
-        m[l + 1] += f * p2;
-        p0 = p1;
-        p1 = p2;
-      }
-    }
-  }
-  return m;
 }
 
 const MieMieKernel& mie_mie_kernel_table(const Component& mie) {

@@ -1,6 +1,6 @@
 #pragma once
-// Kernels of the phase functions (internal header): their Legendre moments, the integral of the
-// product of two over the sphere (Funk-Hecke), and the Mie-by-Mie kernel the evaluation applies
+// Kernels of the phase functions (internal header), from their Legendre moments
+// (legendre_moments, physics.h): the integral of the product of two over the sphere (Funk-Hecke), and the Mie-by-Mie kernel the evaluation applies
 // to the multiple_mie quantity.
 #include <vector>
 
@@ -8,12 +8,8 @@
 
 namespace atmolut::detail {
 
-// Legendre moments p_l = 2 pi int_{-1}^{1} P(c) P_l(c) dc, l = 0..max_order, of a component's phase
-// function (p_0 = 1; Henyey-Greenstein's are g^l).
-std::vector<double> phase_moments(const Component& phase, int max_order);
-
 // The integral over the sphere of the product of two phase functions, K(x) = int P_a(omega . v)
-// P_b(omega . s) d omega with x = v . s, by Funk-Hecke from their Legendre moments:
+// P_b(omega . s) d omega with x = v . s, by Funk-Hecke from their Legendre moments p_l:
 // K(x) = sum_l (2l + 1) / (4 pi) p_l^a p_l^b P_l(x). The series converges like (g_a g_b)^l;
 // converged() is false past 2000 terms (g above about 0.99). For two Henyey-Greenstein
 // functions it is Henyey-Greenstein with g_a g_b. With more factors, the kernel of a chain of

@@ -8,28 +8,48 @@
 
 namespace atmolut {
 
-PhaseMoments phase_moments(const Component& component) {
-  // Gauss-Legendre panels graded geometrically towards nu = 1, where a forward peak of width
-  // about (1 - g)^2 / g lives: [-1, 0], then [1 - 4^-k, 1 - 4^-(k+1)] down to 1e-13 of it.
-  static const detail::GaussLegendre rule(16);
-  PhaseMoments out;
+std::vector<double> legendre_moments(const Component& component, int max_order) {
+  std::vector<double> m(max_order + 1, 0.0);
+  if (component.phase == PhaseKind::rayleigh) {  // 1/(4 pi) (1 + P_2 / 2)
+    m[0] = 1.0;
+    if (max_order >= 2) m[2] = 0.1;
+    return m;
+  }
+  // In u = sin(theta / 2), nu = 1 - 2 u^2: a forward peak some (1 - g) wide in theta is as wide
+  // in u. Gauss-Legendre panels of width 1/256 (8 nodes each, to l = 2000), the first of them
+  // graded geometrically down to 2^-30 for peaks far narrower than a panel (g near 1).
+  static const detail::GaussLegendre rule(8);
+  constexpr int kPanels = 256, kGraded = 22;
   auto panel = [&](double a, double b) {
-    for (size_t i = 0; i < rule.nodes.size(); ++i) {
-      const double nu = 0.5 * (a + b) + 0.5 * (b - a) * rule.nodes[i];
-      const double w = 0.5 * (b - a) * rule.weights[i] * 2.0 * std::numbers::pi * component_phase(component, nu);
-      out.chi1 += w * nu;
-      out.chi2 += w * 0.5 * (3.0 * nu * nu - 1.0);
+    for (size_t k = 0; k < rule.nodes.size(); ++k) {
+      const double u = 0.5 * (a + b) + 0.5 * (b - a) * rule.nodes[k];
+      const double nu = 1.0 - 2.0 * u * u;
+      const double f = component_phase(component, nu) * 0.5 * (b - a) * rule.weights[k] * 4.0 * u * 2.0 * std::numbers::pi;
+      double p0 = 1.0, p1 = nu;
+      m[0] += f;
+      if (max_order >= 1) m[1] += f * nu;
+      for (int l = 1; l < max_order; ++l) {
+        const double p2 = ((2.0 * l + 1.0) * nu * p1 - l * p0) / (l + 1.0);
+        m[l + 1] += f * p2;
+        p0 = p1;
+        p1 = p2;
+      }
     }
   };
-  panel(-1.0, 0.0);
   double lo = 0.0;
-  for (int k = 0; k < 22; ++k) {
-    const double hi = 1.0 - std::pow(4.0, -(k + 1));
+  for (int k = kGraded; k > 0; --k) {
+    const double hi = std::ldexp(1.0, -k - 8);
     panel(lo, hi);
     lo = hi;
   }
-  panel(lo, 1.0);
-  return out;
+  panel(lo, 1.0 / kPanels);
+  for (int i = 1; i < kPanels; ++i) panel(double(i) / kPanels, double(i + 1) / kPanels);
+  return m;
+}
+
+PhaseMoments phase_moments(const Component& component) {
+  const std::vector<double> m = legendre_moments(component, 2);
+  return {m[1], m[2]};
 }
 
 double density_at_altitude(const DensityProfile& profile, double altitude_m, double thickness_m) {

@@ -290,7 +290,7 @@ SunAngleTable bake_multiple_transfer(const Atmosphere& atmosphere, int mu_s_texe
   std::vector<float> psi(texel_count * 3);  // order 2: L_2 with the ground's first reflection
   // Order 1's Mie light alone, kept apart (LightShape::mie_peak) where Mie's phase function has
   // harmonics past l = 2 for the shape to miss: its kTransferQuantities sums, as `shaped` below.
-  const bool keep_peak = p.mie && std::abs(phase_moments(*p.mie, 3)[3]) > 1e-3;
+  const bool keep_peak = p.mie && std::abs(legendre_moments(*p.mie, 3)[3]) > 1e-3;
   std::vector<double> mie_peak(keep_peak ? texel_count * kTransferQuantities * 3 : 0, 0.0);
   // The irradiance on the ground of the light that Psi of the last order averages, by mu_s, as
   // a table of two equal rows: the last order's light reflected is the next order's (order 2's:

@@ -181,6 +181,12 @@ TEST(PhaseMoments, MatchClosedForms) {
     EXPECT_NEAR(m.chi1, g, 1e-9) << g;
     EXPECT_NEAR(m.chi2, g * g, 1e-9) << g;
   }
+  // The higher moments too, where the kernels' series take them.
+  for (double g : {0.5, 0.85, 0.99}) {
+    c.g = g;
+    const std::vector<double> all = legendre_moments(c, 64);
+    for (int l = 0; l <= 64; ++l) EXPECT_NEAR(all[l], std::pow(g, l), 1e-9) << g << " l " << l;
+  }
   // Cornette-Shanks against a plain midpoint rule of 2e6 steps in nu.
   c.phase = PhaseKind::cornette_shanks;
   c.g = 0.8;

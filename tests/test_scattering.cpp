@@ -424,7 +424,7 @@ TEST(PhaseProductKernel, CornetteShanksAgainstDirectQuadrature) {
   Component mie;
   mie.phase = PhaseKind::cornette_shanks;
   mie.g = 0.85;
-  EXPECT_NEAR(detail::phase_moments(mie, 4)[0], 1.0, 1e-9);
+  EXPECT_NEAR(legendre_moments(mie, 4)[0], 1.0, 1e-9);
   const detail::PhaseProductKernel k(mie, mie);
   ASSERT_TRUE(k.converged());
   const detail::GaussLegendre rule(16);

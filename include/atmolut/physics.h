@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "atmolut/params.h"
 
@@ -26,19 +27,25 @@ inline double henyey_greenstein_phase(double nu, double g) {
   const double denom = std::max(1.0 + g2 - 2.0 * g * nu, 1e-300);
   return (1.0 - g2) / (4.0 * std::numbers::pi * denom * std::sqrt(denom));
 }
-inline double component_phase(const Component& component, double nu) {
-  switch (component.phase) {
+// The phase function of a kind with asymmetry g (ignored by Rayleigh); 0 for none.
+inline double phase_function(PhaseKind kind, double g, double nu) {
+  switch (kind) {
     case PhaseKind::rayleigh: return rayleigh_phase(nu);
-    case PhaseKind::cornette_shanks: return cornette_shanks_phase(nu, component.g);
-    case PhaseKind::henyey_greenstein: return henyey_greenstein_phase(nu, component.g);
+    case PhaseKind::cornette_shanks: return cornette_shanks_phase(nu, g);
+    case PhaseKind::henyey_greenstein: return henyey_greenstein_phase(nu, g);
     case PhaseKind::none: return 0.0;
   }
   return 0.0;
 }
+inline double component_phase(const Component& component, double nu) {
+  return phase_function(component.phase, component.g, nu);
+}
 
-// The first two Legendre moments chi_l = 2 pi int P(nu) P_l(nu) dnu of a component's phase
-// function (chi_0 = 1): a light field's l-th harmonic scatters into chi_l times itself
-// (Funk-Hecke). Rayleigh 0 and 1/10 (it has no higher harmonics), Henyey-Greenstein g and g^2.
+// Legendre moments chi_l = 2 pi int_{-1}^{1} P(nu) P_l(nu) dnu, l = 0..max_order, of a
+// component's phase function (chi_0 = 1): a light field's l-th harmonic scatters into chi_l
+// times itself (Funk-Hecke). Rayleigh's are 1, 0, 1/10 and no more; Henyey-Greenstein's g^l.
+std::vector<double> legendre_moments(const Component& component, int max_order);
+// The first two, which the fast mode's last scattering uses.
 struct PhaseMoments {
   double chi1 = 0.0, chi2 = 0.0;
 };
