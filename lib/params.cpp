@@ -7,19 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "atmolut/error.h"
+#include "atmolut/names.h"
 
 namespace atmolut {
 
 using nlohmann::json;
 
-const char* component_name(ComponentId id) {
-  switch (id) {
-    case ComponentId::rayleigh: return "rayleigh";
-    case ComponentId::mie: return "mie";
-    case ComponentId::ozone: return "ozone";
-  }
-  return "?";
-}
+const char* component_name(ComponentId id) { return name_of(id); }
 
 const std::optional<Component>& AtmosphereParams::component(ComponentId id) const {
   switch (id) {
@@ -161,6 +155,15 @@ std::string read_string(const json& j, const std::string& field) {
   return j.get<std::string>();
 }
 
+// An enumeration's value by its name (names.h); what names the error lists.
+template <class E>
+E read_name(const json& j, const std::string& field, const char* what) {
+  const std::string name = read_string(j, field);
+  const std::optional<E> value = from_name<E>(name);
+  if (!value) fail(field, "unknown " + std::string(what) + " \"" + name + "\" (" + names_list<E>() + ")");
+  return *value;
+}
+
 void require_object(const json& j, const std::string& field) {
   if (!j.is_object()) fail(field, "expected an object, got " + std::string(j.type_name()));
 }
@@ -177,11 +180,7 @@ void read_density(const json& j, const std::string& field, DensityProfile& d) {
   require_object(j, field);
   check_keys(j, field, {"type", "scale_height", "center", "width", "falloff"});
   if (j.contains("type")) {
-    const std::string type = read_string(j["type"], field + ".type");
-    if (type == "exponential") d.kind = DensityKind::exponential;
-    else if (type == "tent") d.kind = DensityKind::tent;
-    else if (type == "seed") d.kind = DensityKind::seed;
-    else fail(field + ".type", "unknown density \"" + type + "\" (exponential, tent, seed)");
+    d.kind = read_name<DensityKind>(j["type"], field + ".type", "density");
   }
   if (j.contains("scale_height")) d.scale_height = read_number(j["scale_height"], field + ".scale_height");
   if (j.contains("center")) d.center = read_number(j["center"], field + ".center");
@@ -203,9 +202,11 @@ void read_component(const json& j, ComponentId id, Component& c) {
     c.absorption = extinction - c.scattering;
     if (j.contains("phase")) {
       const std::string phase = read_string(j["phase"], name + ".phase");
-      if (phase == "cornette-shanks") c.phase = PhaseKind::cornette_shanks;
-      else if (phase == "henyey-greenstein") c.phase = PhaseKind::henyey_greenstein;
-      else fail(name + ".phase", "unknown phase \"" + phase + "\" (cornette-shanks, henyey-greenstein)");
+      const std::optional<PhaseKind> kind = from_name<PhaseKind>(phase);
+      if (kind != PhaseKind::cornette_shanks && kind != PhaseKind::henyey_greenstein)
+        fail(name + ".phase", "unknown phase \"" + phase + "\" (" + name_of(PhaseKind::cornette_shanks) + ", " +
+                                  name_of(PhaseKind::henyey_greenstein) + ")");
+      c.phase = *kind;
     }
     if (j.contains("g")) c.g = read_number(j["g"], name + ".g");
   } else if (id == ComponentId::rayleigh) {
@@ -234,11 +235,7 @@ void read_scene(const json& j, SceneNeeds& s) {
   if (j.contains("max_sun_zenith_deg"))
     s.max_sun_zenith_deg = read_number(j["max_sun_zenith_deg"], "scene.max_sun_zenith_deg");
   if (j.contains("multiple_scattering")) {
-    const std::string m = read_string(j["multiple_scattering"], "scene.multiple_scattering");
-    if (m == "none") s.multiple_scattering = MultipleScattering::none;
-    else if (m == "fast") s.multiple_scattering = MultipleScattering::fast;
-    else if (m == "exact") s.multiple_scattering = MultipleScattering::exact;
-    else fail("scene.multiple_scattering", "unknown mode \"" + m + "\" (none, fast, exact)");
+    s.multiple_scattering = read_name<MultipleScattering>(j["multiple_scattering"], "scene.multiple_scattering", "mode");
   }
   if (j.contains("orders")) {
     const json& o = j["orders"];
@@ -273,10 +270,7 @@ void read_luts(const json& j, LutSizes& l) {
                       {"mu", &l.scattering_mu}, {"r", &l.scattering_r}});
   axes("irradiance", {{"mu_s", &l.irradiance_mu_s}, {"r", &l.irradiance_r}});
   if (j.contains("format")) {
-    const std::string f = read_string(j["format"], "luts.format");
-    if (f == "float32") l.format = StorageFormat::float32;
-    else if (f == "float16") l.format = StorageFormat::float16;
-    else fail("luts.format", "unknown format \"" + f + "\" (float32, float16)");
+    l.format = read_name<StorageFormat>(j["format"], "luts.format", "format");
   }
 }
 
@@ -440,13 +434,14 @@ static json component_json(ComponentId id, const Component& c) {
   else j["absorption"] = rgb_json(c.absorption);
   json d;
   switch (c.density.kind) {
-    case DensityKind::exponential: d = {{"type", "exponential"}, {"scale_height", c.density.scale_height}}; break;
-    case DensityKind::tent: d = {{"type", "tent"}, {"center", c.density.center}, {"width", c.density.width}}; break;
-    case DensityKind::seed: d = {{"type", "seed"}, {"falloff", c.density.falloff}}; break;
+    case DensityKind::exponential: d = {{"scale_height", c.density.scale_height}}; break;
+    case DensityKind::tent: d = {{"center", c.density.center}, {"width", c.density.width}}; break;
+    case DensityKind::seed: d = {{"falloff", c.density.falloff}}; break;
   }
+  d["type"] = name_of(c.density.kind);
   j["density"] = d;
   if (id == ComponentId::mie) {
-    j["phase"] = c.phase == PhaseKind::henyey_greenstein ? "henyey-greenstein" : "cornette-shanks";
+    j["phase"] = name_of(c.phase);
     j["g"] = c.g;
   }
   if (id == ComponentId::ozone) j.erase("scattering");
@@ -466,17 +461,16 @@ std::string canonical_json(const AtmosphereParams& p) {
     const auto& c = p.component(id);
     j[component_name(id)] = c ? component_json(id, *c) : json(nullptr);
   }
-  const char* modes[] = {"none", "fast", "exact"};
   j["scene"] = {{"camera_altitude_m", {p.scene.camera_altitude_min_m, p.scene.camera_altitude_max_m}},
                 {"max_sun_zenith_deg", p.scene.max_sun_zenith_deg},
-                {"multiple_scattering", modes[static_cast<int>(p.scene.multiple_scattering)]},
+                {"multiple_scattering", name_of(p.scene.multiple_scattering)},
                 {"orders", p.scene.orders == 0 ? json("auto") : json(p.scene.orders)}};
   const LutSizes& l = p.luts;
   j["luts"] = {{"transmittance", {{"mu", l.transmittance_mu}, {"r", l.transmittance_r}}},
                {"scattering", {{"nu", l.scattering_nu}, {"mu_s", l.scattering_mu_s},
                                {"mu", l.scattering_mu}, {"r", l.scattering_r}}},
                {"irradiance", {{"mu_s", l.irradiance_mu_s}, {"r", l.irradiance_r}}},
-               {"format", l.format == StorageFormat::float16 ? "float16" : "float32"}};
+               {"format", name_of(l.format)}};
   return j.dump();
 }
 

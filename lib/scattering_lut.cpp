@@ -8,6 +8,7 @@
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
+#include "atmolut/names.h"
 #include "atmolut/parametrization.h"
 #include "fast_exp.h"
 
@@ -26,19 +27,9 @@ std::vector<float> floored_logs(const std::vector<float>& values, size_t channel
 }
 }  // namespace
 
-const char* quantity_name(ScatteringQuantity q) {
-  switch (q) {
-    case ScatteringQuantity::rayleigh: return "rayleigh";
-    case ScatteringQuantity::mie: return "mie";
-    case ScatteringQuantity::multiple: return "multiple";
-    case ScatteringQuantity::multiple_mie: return "multiple_mie";
-  }
-  return "?";
-}
+const char* quantity_name(ScatteringQuantity q) { return name_of(q); }
 
-const char* table_kind_name(SunAngleTableKind kind) {
-  return kind == SunAngleTableKind::sky_irradiance ? "irradiance" : "multiple_transfer";
-}
+const char* table_kind_name(SunAngleTableKind kind) { return name_of(kind); }
 
 ScatteringLut::ScatteringLut(ScatteringDomain domain, ScatteringSizes sizes, std::vector<ScatteringQuantity> quantities,
                              std::vector<float> texels, bool normalized)
