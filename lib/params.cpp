@@ -48,7 +48,7 @@ static Component exponential_component(Rgb scattering, Rgb absorption, double sc
   return c;
 }
 
-// Bruneton 2017 demo (demo.cc), physics.md section 2.
+// Bruneton 2017 demo (demo.cc); docs/physics.md, section 9, lists every preset.
 static AtmosphereParams earth_preset() {
   AtmosphereParams p;
   p.bottom_radius = 6360e3;

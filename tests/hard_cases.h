@@ -1,5 +1,5 @@
 #pragma once
-// The hard cases of physics.md section 5 as view rays, shared by the test suites.
+// The hard cases (docs/physics.md, section 8) as view rays, shared by the test suites.
 #include <cmath>
 #include <numbers>
 #include <string>

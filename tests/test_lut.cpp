@@ -16,7 +16,7 @@ using namespace atmolut;
 
 namespace {
 
-// The hard cases of physics.md as (r, mu, d) segments.
+// The hard cases (docs/physics.md, section 8) as (r, mu, d) segments.
 std::vector<RadialRay> hard_radial_rays(const AtmosphereParams& p) {
   std::vector<RadialRay> rays;
   for (const auto& c : test::hard_cases(p)) {

@@ -22,7 +22,7 @@ inline AtmosphereParams conservative_plane_parallel() {
   return p;
 }
 
-// Earth made extreme (physics.md section 5): Mie g of 0 and 0.999, a vertical optical depth of
+// Earth made extreme (docs/physics.md, section 8): Mie g of 0 and 0.999, a vertical optical depth of
 // 1e4, scale heights of 1 m and of 1e6 m (beyond the shell), a 1 m thick atmosphere, a 1e9 m
 // planet.
 inline std::vector<AtmosphereParams> extreme_atmospheres() {

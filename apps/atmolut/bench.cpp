@@ -127,7 +127,7 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
   report << "\n## Single scattering: time per ray and error against the reference\n\n"
          << rays.size() << " view rays (cameras from the ground to the top, any view, sun zenith 0-95 deg, "
          << "a quarter cut to segments of 1 m - 1000 km); one thread; time = median of " << o.repeats
-         << " runs.\nErrors are design.md's measures (radiance relative to max(L_ref, 1e-3 P90)).\n\n"
+         << " runs.\nErrors are docs/accuracy.md's measures (radiance relative to max(L_ref, 1e-3 P90)).\n\n"
          << "| method | samples | ns / ray | radiance p50 | p99 | max | transmittance p50 | p99 | max | non-finite |\n"
          << "|---|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const std::string& samples,

@@ -27,7 +27,7 @@ struct ParamsSource {
   std::string config_path;
   void add_to(CLI::App* cmd) {
     auto* p = cmd->add_option("--preset", preset_name, "built-in atmosphere: earth (default), seed, mars");
-    auto* c = cmd->add_option("--config", config_path, "atmosphere configuration JSON (design.md)");
+    auto* c = cmd->add_option("--config", config_path, "atmosphere configuration JSON (docs/configuration.md)");
     p->excludes(c);
   }
   bool given() const { return !preset_name.empty() || !config_path.empty(); }

@@ -1,5 +1,5 @@
 #pragma once
-// The error measures of design.md, and the standard ray sets the tests, `bench` and the bake's
+// The error measures (docs/accuracy.md, section 1), and the standard ray sets the tests, `bench` and the bake's
 // self-check use.
 #include <cstdint>
 #include <vector>
@@ -57,7 +57,7 @@ std::vector<ViewAngles> scattering_test_views(const AtmosphereParams& params, in
 std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& params);
 
 // Radiance and transmittance errors of one method over a set of views against reference values
-// (design.md's measures: P90 from the reference set).
+// (docs/accuracy.md's measures: P90 from the reference set).
 struct RadianceErrors {
   ErrorSummary radiance, transmittance;
   std::vector<double> per_row;  // radiance error per view

@@ -1,6 +1,6 @@
 #pragma once
 // Ray-sphere geometry in one place. Every root is taken in the form that does not cancel
-// (Haines et al., Ray Tracing Gems ch. 7; physics.md section 4), square roots are of max(x, 0),
+// (Haines et al., Ray Tracing Gems ch. 7; docs/physics.md, section 8), square roots are of max(x, 0),
 // cosines are clamped to [-1, 1] and distances to >= 0, so no input gives NaN.
 //
 // Two vocabularies: (r, mu) for a ray that starts at radius r with zenith cosine mu, as the LUT

@@ -1,6 +1,6 @@
 #pragma once
 // Monte Carlo reference for multiple scattering: path tracing through the spherical shell of air
-// (physics.md section 1) in double precision, with no LUT and no approximation of the model:
+// (docs/physics.md) in double precision, with no LUT and no approximation of the model:
 // a point sun (a point is lit or in the planet's shadow), every modelled component with its own
 // phase function, a Lambertian ground of albedo `ground_albedo`, all orders of scattering.
 //

@@ -84,11 +84,11 @@ struct AtmosphereParams {
   double thickness() const { return top_radius - bottom_radius; }
 };
 
-// Built-in presets: "earth" (the default), "seed", "mars" (physics.md, section 2).
+// Built-in presets: "earth" (the default), "seed", "mars" (docs/physics.md, section 9).
 AtmosphereParams preset(std::string_view name);
 std::vector<std::string> preset_names();
 
-// Parses a configuration (design.md): a whole atmosphere, or {"preset": NAME, ...} overriding
+// Parses a configuration (docs/configuration.md): a whole atmosphere, or {"preset": NAME, ...} overriding
 // only the listed fields. Validates; throws Error naming the field.
 AtmosphereParams params_from_json(std::string_view json_text);
 AtmosphereParams load_params_file(const std::string& path);

@@ -1,5 +1,5 @@
 #pragma once
-// The physical model (physics.md section 1): density profiles, phase functions, column
+// The physical model (docs/physics.md): density profiles, phase functions, column
 // densities and the optical depth and transmittance they give.
 #include <algorithm>
 #include <array>

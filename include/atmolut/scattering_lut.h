@@ -24,7 +24,7 @@ enum class ScatteringQuantity { rayleigh = 0, mie = 1, multiple = 2, multiple_mi
 // "rayleigh", "mie", "multiple", "multiple_mie": the EXR channel prefix.
 const char* quantity_name(ScatteringQuantity q);
 
-// The part of the shell and the suns a 4D table covers (design.md "scene"): radii [r_min, r_max]
+// The part of the shell and the suns a 4D table covers (docs/configuration.md, "scene"): radii [r_min, r_max]
 // (equal: one altitude, a 3D table) and sun cosines down to mu_s_min.
 struct ScatteringDomain {
   double bottom_radius = 0.0, top_radius = 0.0;
@@ -40,7 +40,7 @@ class ScatteringLut {
  public:
   ScatteringLut() = default;
   // texels: value index ((y * width + x) * quantities + q) * 3 + c, with x = nu_i * N_mu_s + mu_s_i
-  // and y = r_i * N_mu + mu_i (design.md, "Baked files"). Throws Error if the sizes do not match.
+  // and y = r_i * N_mu + mu_i (docs/file-format.md, section 2). Throws Error if the sizes do not match.
   // normalized: texels hold light divided by ray_length_factor() of their ray, which lookup()
   // multiplies back (true for every radiance table; false for the bake's scattering-density
   // tables).
