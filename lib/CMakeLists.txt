@@ -17,7 +17,8 @@ install(TARGETS atmolut EXPORT atmolutTargets
 # in memory does not link OpenEXR.
 if(ATMOLUT_WITH_EXR)
   find_package(OpenEXR CONFIG REQUIRED)
-  add_library(atmolut_exr exr_io.cpp)
+  add_library(atmolut_exr exr_format.cpp exr_table_write.cpp exr_table_read.cpp exr_manifest.cpp exr_staging.cpp
+    exr_info.cpp)
   add_library(atmolut::exr ALIAS atmolut_exr)
   target_link_libraries(atmolut_exr PUBLIC atmolut PRIVATE OpenEXR::OpenEXR
     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:atmolut_warnings>)
