@@ -30,6 +30,8 @@ struct PresetBound {
   const char* name;
   double p99, max;  // set just above what was measured (see the issue note)
 };
+// GetParam() as the preset, not as raw bytes.
+void PrintTo(const PresetBound& b, std::ostream* os) { *os << b.name; }
 
 }  // namespace
 

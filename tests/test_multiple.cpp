@@ -112,6 +112,8 @@ struct Bounds {
   const char* name;
   double exact_p95, exact_max, fast_p95, fast_max;  // just above what was measured (issue note)
 };
+// GetParam() as the preset, not as raw bytes.
+void PrintTo(const Bounds& b, std::ostream* os) { *os << b.name; }
 
 }  // namespace
 

@@ -48,6 +48,8 @@ struct SingleBound {
   int views;
   double p99, max;  // set just above what was measured (see the issue note)
 };
+// GetParam() as the preset, not as raw bytes.
+void PrintTo(const SingleBound& b, std::ostream* os) { *os << b.name; }
 
 }  // namespace
 
