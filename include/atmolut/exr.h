@@ -1,6 +1,6 @@
 #pragma once
 // Baked files (target atmolut::exr): one OpenEXR file per LUT plus DIR/manifest.json, as
-// design.md ("Baked files") lays them out. The optical-depth table is always float32; the
+// docs/file-format.md lays them out. The optical-depth table is always float32; the
 // in-scatter tables are float32 or float16 as params.luts.format says. A float16 file stores
 // each quantity multiplied by a power of two (header attribute atmolut.scale.<quantity>, also in
 // the manifest) that keeps it in the half range; loading divides it out again, and gives back
@@ -26,7 +26,7 @@ inline constexpr int kFileFormatVersion = 2;
 // What a bake measured, recorded in the manifest.
 struct BakeReport {
   double optical_depth_bake_seconds = 0.0;
-  // Transmittance error of the optical-depth LUT against the reference (design.md measures),
+  // Transmittance error of the optical-depth LUT against the reference (docs/accuracy.md measures),
   // over `error_rays` rays; negative when not measured.
   double transmittance_error_p50 = -1.0, transmittance_error_p99 = -1.0, transmittance_error_max = -1.0;
   int error_rays = 0;
