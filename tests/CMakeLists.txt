@@ -13,7 +13,9 @@ add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scatter
 target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
 # Some accuracy tests check internal quadratures on synthetic tables.
 target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-gtest_discover_tests(atmolut_accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
+# NO_PRETTY_VALUES: a parameterized case's CTest name is its gtest name (".../earth"), without
+# the "  # GetParam() = earth" comment that CMake would append to it.
+gtest_discover_tests(atmolut_accuracy_tests NO_PRETTY_VALUES PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
 
 # Tight Monte Carlo runs (minutes): ctest --preset long.
 add_executable(atmolut_long_tests test_monte_carlo.cpp test_multiple.cpp)
@@ -21,7 +23,7 @@ target_compile_definitions(atmolut_long_tests PRIVATE ATMOLUT_LONG_TESTS)
 target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut GTest::gtest_main atmolut_warnings)
 # Prefixed: test_multiple.cpp and test_monte_carlo.cpp are in both binaries, and CTest entries of
 # the same name share their properties (the long label took the accuracy entries out of CI).
-gtest_discover_tests(atmolut_long_tests TEST_PREFIX "long." PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(atmolut_long_tests TEST_PREFIX "long." NO_PRETTY_VALUES PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 
 # The installed package works from a separate project: install to a scratch prefix, then
 # configure, build and run tests/package against it.
