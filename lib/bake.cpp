@@ -102,18 +102,16 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
 
   std::optional<ScatteringLut> aux_table;
   t0 = clock::now();
+  tables.record.multiple_scattering = scene.multiple_scattering;
   switch (scene.multiple_scattering) {
     case MultipleScattering::none:
-      tables.record.multiple_scattering = "none";
       tables.record.orders = 1;
       break;
     case MultipleScattering::fast:
-      tables.record.multiple_scattering = "fast";
       tables.record.orders = 0;
       tables.multiple_transfer = detail::bake_multiple_transfer(atmosphere, transfer_mu_s, transfer_r, options);
       break;
     case MultipleScattering::exact: {
-      tables.record.multiple_scattering = "exact";
       int done = 1;
       SunAngleTable transfer;
       aux_table = detail::bake_orders_of_scattering(atmosphere, aux, aux_sizes, scene.orders, options, done, &transfer,

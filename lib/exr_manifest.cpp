@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atmolut/names.h"
 #include "atmolut/error.h"
 #include "exr_internal.h"
 
@@ -206,10 +207,12 @@ BakeRecord record_from_manifest(const Manifest& m) {
       const json& ms = modelled["multiple_scattering"];
       const json& mode = require_key(ms, "mode", m.path, where);
       const json& orders = require_key(ms, "orders", m.path, where);
-      if (!mode.is_string()) fail(m.path, "\"" + where + "mode\" must be a string");
+      const std::optional<MultipleScattering> mode_value =
+          mode.is_string() ? from_name<MultipleScattering>(mode.get<std::string>()) : std::nullopt;
+      if (!mode_value) fail(m.path, "\"" + where + "mode\" must be one of " + names_list<MultipleScattering>());
       if (!orders.is_number_integer() || orders.get<long long>() < 0 || orders.get<long long>() > 1000000)
         fail(m.path, "\"" + where + "orders\" must be an integer >= 0");
-      record.multiple_scattering = mode.get<std::string>();
+      record.multiple_scattering = *mode_value;
       record.orders = orders.get<int>();
     }
   }
@@ -369,7 +372,7 @@ json modelled_json(const LutSet& luts, const json& lut_sizes) {
   for (ComponentId id : luts.params().modelled_components()) components.push_back(component_name(id));
   json modelled = {
       {"components", components},
-      {"multiple_scattering", {{"mode", record.multiple_scattering}, {"orders", record.orders}}},
+      {"multiple_scattering", {{"mode", name_of(record.multiple_scattering)}, {"orders", record.orders}}},
       {"lut_sizes", lut_sizes},
   };
   if (luts.scattering()) {

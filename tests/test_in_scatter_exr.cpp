@@ -95,7 +95,7 @@ InScatterTables all_tables(const AtmosphereParams& p) {
   t.scattering = make_scattering(p, kAll);
   t.irradiance = make_sun_table(p, SunAngleTableKind::sky_irradiance);
   t.multiple_transfer = make_sun_table(p, SunAngleTableKind::multiple_transfer);
-  t.record.multiple_scattering = "exact";
+  t.record.multiple_scattering = MultipleScattering::exact;
   t.record.orders = 5;
   t.record.optical_depth_seconds = 0.125;
   t.record.single_seconds = 1.25;
@@ -498,7 +498,7 @@ TEST_F(InScatterExrTest, SubsetOfTablesAndQuantities) {
     InScatterTables t;
     t.scattering = make_scattering(p, {ScatteringQuantity::rayleigh});  // no mie, no multiple
     t.irradiance = make_sun_table(p, SunAngleTableKind::sky_irradiance);  // no multiple_transfer
-    t.record.multiple_scattering = "none";
+    t.record.multiple_scattering = MultipleScattering::none;
     const LutSet set = inscatter_set(p, std::move(t));
     const fs::path d = dir_ / format_name_for_test(format);
     write_lut_set(set, d.string());
@@ -869,6 +869,11 @@ TEST_F(InScatterExrTest, ManifestEntryMismatches) {
   m["modelled"]["multiple_scattering"]["orders"] = "many";
   write_json(d / kManifestFile, m);
   EXPECT_CONTAINS(error_of([&] { load_lut_set(d.string()); }), "\"modelled.multiple_scattering.orders\"");
+  m = good;
+  m["modelled"]["multiple_scattering"]["mode"] = "approximate";
+  write_json(d / kManifestFile, m);
+  EXPECT_CONTAINS(error_of([&] { load_lut_set(d.string()); }),
+                  "\"modelled.multiple_scattering.mode\" must be one of none, fast, exact");
   // A kind this build does not know is skipped; an entry removed means its table is not loaded.
   m = good;
   m["luts"][3]["kind"] = "aerial_perspective";

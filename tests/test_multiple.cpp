@@ -17,6 +17,7 @@
 #include <atmolut/accuracy.h>
 #include <atmolut/geometry.h>
 #include <atmolut/lut_set.h>
+#include <atmolut/names.h>
 #include <atmolut/monte_carlo.h>
 #include <atmolut/reference.h>
 
@@ -95,7 +96,7 @@ Quantiles errors_against(const LutSet& luts, const Reference& ref) {
   if (std::getenv("ATMOLUT_TEST_VERBOSE"))
     for (size_t i = 0; i < e.size(); ++i)
       std::printf("  %s alt %.4g vz %.2f sz %.1f az %.0f: mc %.4e %.4e %.4e lut %.4e %.4e %.4e err %.3f\n",
-                  luts.record().multiple_scattering.c_str(), ref.views[i].altitude_m, ref.views[i].view_zenith * 57.29578,
+                  name_of(luts.record().multiple_scattering), ref.views[i].altitude_m, ref.views[i].view_zenith * 57.29578,
                   ref.views[i].sun_zenith * 57.29578, ref.views[i].azimuth * 57.29578, ref.values[i].radiance[0],
                   ref.values[i].radiance[1], ref.values[i].radiance[2], v[i].radiance[0], v[i].radiance[1],
                   v[i].radiance[2], e[i]);

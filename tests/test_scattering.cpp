@@ -322,7 +322,7 @@ TEST(InScatter, SceneBakesOnlyWhatItDeclares) {
     ASSERT_TRUE(luts.scattering());
     EXPECT_EQ(luts.scattering()->quantities(), std::vector<ScatteringQuantity>{ScatteringQuantity::rayleigh});
     EXPECT_FALSE(luts.multiple_transfer());
-    EXPECT_EQ(luts.record().multiple_scattering, "none");
+    EXPECT_EQ(luts.record().multiple_scattering, MultipleScattering::none);
   }
   p.scene.multiple_scattering = MultipleScattering::fast;
   p.scene.camera_altitude_min_m = p.scene.camera_altitude_max_m = 0.0;

@@ -5,6 +5,7 @@
 
 #include <atmolut/accuracy.h>
 #include <atmolut/exr.h>
+#include <atmolut/names.h>
 #include <atmolut/lut_set.h>
 
 #include "commands.h"
@@ -35,9 +36,9 @@ void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options,
   if (luts.scattering()) {
     const ScatteringSizes& z = luts.scattering()->sizes();
     std::snprintf(line, sizeof line, "; scattering %dx%dx%dx%d (nu, mu_s, mu, r) %.2f s; multiple scattering %s", z.nu,
-                  z.mu_s, z.mu, z.r, rec.single_seconds, rec.multiple_scattering.c_str());
+                  z.mu_s, z.mu, z.r, rec.single_seconds, name_of(rec.multiple_scattering));
     out << line;
-    if (rec.multiple_scattering == "exact") out << " (" << rec.orders << " orders)";
+    if (rec.multiple_scattering == MultipleScattering::exact) out << " (" << rec.orders << " orders)";
     if (luts.multiple()) {
       const ScatteringSizes& m = luts.multiple()->sizes();
       std::snprintf(line, sizeof line, ", table %dx%dx%dx%d", m.nu, m.mu_s, m.mu, m.r);

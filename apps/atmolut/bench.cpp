@@ -13,6 +13,7 @@
 
 #include <atmolut/accuracy.h>
 #include <atmolut/error.h>
+#include <atmolut/names.h>
 #include <atmolut/methods.h>
 
 #include "commands.h"
@@ -99,7 +100,7 @@ void run_bench(const AtmosphereParams& params, const BenchOptions& o, std::ostre
       single_s.push_back(l.record().single_seconds);
       irr_s.push_back(l.record().irradiance_seconds);
       orders = l.record().orders;
-      name = l.record().multiple_scattering;
+      name = name_of(l.record().multiple_scattering);
     }
     std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
                   orders == 0 ? "transfer" : std::to_string(orders).c_str(), median(total), median(od_s), median(ms_s),

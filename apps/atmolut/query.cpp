@@ -145,7 +145,7 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
       luts = std::make_unique<LutSet>(bake(p, BakeOptions{options.threads, {}}));
     }
     if (options.method == Method::lut && options.multiple_scattering &&
-        luts->record().multiple_scattering == "none")
+        luts->record().multiple_scattering == MultipleScattering::none)
       throw Error("--scattering multiple: the LUTs in " + options.luts_dir.value_or("memory") +
                   " were baked with multiple_scattering \"none\"");
   }

@@ -10,6 +10,7 @@
 
 #include <atmolut/error.h>
 #include <atmolut/exr.h>
+#include <atmolut/names.h>
 #include <atmolut/methods.h>
 
 #include "commands.h"
@@ -80,7 +81,7 @@ void run_render(const AtmosphereParams& params_in, const std::optional<std::stri
     throw Error(o.out_path + ": " + out->geterror());
   log << "wrote " << o.out_path << " (" << n << "x" << n << ", " << o.view << " view, sun zenith "
       << o.sun_zenith_deg << " deg, "
-      << (luts.scattering() ? "in-scatter LUTs, multiple scattering " + luts.record().multiple_scattering
+      << (luts.scattering() ? "in-scatter LUTs, multiple scattering " + std::string(name_of(luts.record().multiple_scattering))
                             : "raymarch " + std::to_string(o.in_scatter_samples) + " samples")
       << ")\n";
 }

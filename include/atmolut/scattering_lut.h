@@ -225,8 +225,8 @@ class SunAngleTable {
 
 // What a bake modelled and what it cost, for the manifest.
 struct BakeRecord {
-  std::string multiple_scattering = "none";  // "none" | "fast" | "exact"
-  int orders = 1;                             // scattering orders in the tables (fast, iterated transfer: 0)
+  MultipleScattering multiple_scattering = MultipleScattering::none;
+  int orders = 1;  // scattering orders in the tables (fast, iterated transfer: 0)
   double optical_depth_seconds = 0.0, single_seconds = 0.0, multiple_seconds = 0.0, irradiance_seconds = 0.0;
 };
 
