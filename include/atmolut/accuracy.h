@@ -50,10 +50,10 @@ struct ViewAngles {
 std::vector<ViewAngles> scattering_test_views(const AtmosphereParams& params, int count, std::uint64_t seed,
                                               double max_sun_zenith_deg);
 
-// Views for multiple scattering against the Monte Carlo reference (issue targets): cameras on
-// the ground, at 1/6 and 5/6 of the shell's thickness and in space twice the thickness above the
-// top; the sun high (30 degrees), low (80) and set (96, or the preset's lowest sun if higher);
-// six view zenith angles at three azimuths each (72 views).
+// Views for multiple scattering against the Monte Carlo reference (docs/accuracy.md section
+// 8.1): cameras on the ground, at 1/6 and 5/6 of the shell's thickness and in space twice the
+// thickness above the top; the sun high (30 degrees), low (80) and set (96, or the preset's
+// lowest sun if higher); six view zenith angles at three azimuths each (72 views).
 std::vector<ViewAngles> multiple_scattering_test_views(const AtmosphereParams& params);
 
 // Radiance and transmittance errors of one method over a set of views against reference values

@@ -5,8 +5,8 @@
 // each quantity multiplied by a power of two (header attribute atmolut.scale.<quantity>, also in
 // the manifest) that keeps it in the half range; loading divides it out again, and gives back
 // exactly the table that detail::round_quantities_to_half (lib/half_float.h) makes in memory.
-// Float16 files are ZIP-compressed (to about half their size); float32 files are stored raw
-// (ZIP kept 90 % of their size and took five times as long to write).
+// Float16 files are ZIP-compressed; float32 files are stored raw: ZIP barely shrinks float32
+// texels and slows the write (docs/file-format.md section 5).
 // Every write goes to a temporary name in the same folder and is renamed when whole, so an
 // interrupted bake never leaves a file that loads and never harms an older good one. Loading
 // checks the kind, dimensions, format version and parameter hash and throws atmolut::Error

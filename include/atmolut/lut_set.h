@@ -21,9 +21,9 @@ struct InScatterTables {
   BakeRecord record;
 };
 
-// The sizes of an exact set's multiple-scattering table: 8 (nu) x 32 (mu_s) x 128 (mu) x 32 (r)
-// (the orders of scattering run on 8 x 64 x 128 x 32), never more than 4 times the scattering
-// table's along an axis (small test bakes stay small); r is 1 for a table of one altitude.
+// The sizes of an exact set's multiple-scattering table: 8 (nu) x 64 (mu_s) x 128 (mu) x 32 (r),
+// the orders' own grid, never more than 4 times the scattering table's along an axis (small test
+// bakes stay small); r is 1 for a table of one altitude.
 ScatteringSizes multiple_table_sizes(const AtmosphereParams& params, bool one_altitude);
 
 namespace detail {
@@ -77,11 +77,11 @@ class LutSet : public Atmosphere {
   // One camera and one sun, many view directions: a sky pass, a cube-map face, a probe. What
   // depends on the camera's radius and the sun's angle alone is taken once: the optical-depth
   // row, and each 4D table's 2D slice over (mu, nu) there (ScatteringLut::Slice: 4 texels a
-  // lookup instead of 16; 48 KB and some 20 us for earth's fast table). Each direction then
-  // costs only its own part of radiance_along, and its result equals sky()'s within float
-  // rounding (the same blend, summed in another order; the geometry and every decision along
-  // it are the same to the last bit). A camera in space takes sky()'s path (its rays enter the
-  // atmosphere at different radii). The set must outlive the pass.
+  // lookup instead of 16). Each direction then costs only its own part of radiance_along, and
+  // its result equals sky()'s within float rounding (the same blend, summed in another order;
+  // the geometry and every decision along it are the same to the last bit). A camera in space
+  // takes sky()'s path (its rays enter the atmosphere at different radii). The set must outlive
+  // the pass.
   class SkyPass {
    public:
     SkyPass(const LutSet& luts, const glm::dvec3& camera, const glm::dvec3& sun_direction,

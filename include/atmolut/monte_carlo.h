@@ -38,11 +38,10 @@ struct MonteCarloOptions {
   // (units of the radiance), e.g. 1e-3 of a typical radiance, so that a nearly dark channel
   // (deep twilight) does not run to `paths`. Alone (relative target 0) it is the only criterion.
   Rgb target_absolute_error{0.0};
-  // The targets are first checked after this many paths (at most `paths`). Where rare paths
-  // carry the light (deep twilight: few reach the sunlit air) the standard error of a few
-  // thousand paths is itself too small and low, and stopping on it biased the mean low: 3x at
-  // the zenith 10 km up with the sun 6 degrees down (1024 paths then; 1e6 paths agree with a
-  // direct quadrature of order 2).
+  // The targets are first checked after this many paths (at most `paths`): where rare paths
+  // carry the light (deep twilight: few reach the sunlit air), the standard error of a few
+  // thousand paths is itself too small, and stopping on it biases the mean low (docs/accuracy.md
+  // section 2).
   std::uint64_t min_paths = 16384;
 };
 

@@ -92,8 +92,8 @@ double scattering_mu_from_index(double bottom_radius, double top_radius, double 
 //    x = max(1 - a / A, 0) / (1 + a).
 double scattering_x_mu_s(double bottom_radius, double top_radius, double mu_s_min, double mu_s);
 double scattering_mu_s_a(double bottom_radius, double top_radius, double mu_s);
-// The same with the table's constants taken once: a lookup is left one square root and one
-// division (the three it had were a tenth of a sky pixel's cost).
+// The same with the table's constants taken once: a lookup takes one square root and one
+// division.
 struct ScatteringMuSAxis {
   double bottom_radius = 0.0, top_radius = 0.0;
   double d_min = 0.0, per_metre = 0.0;  // R_t - R_g, and 1 / (H - d_min)
@@ -115,12 +115,11 @@ double scattering_nu_from_x(double mu, double mu_s, double x_nu);
 double ray_length_factor(double bottom_radius, double top_radius, double d);
 
 // ---- The 2D tables over (r, mu_s) (irradiance, multiple_transfer): x_r = rho / H over the shell
-// (dense near the ground, where the Mie haze makes the light change within a kilometre; affine
-// in r was 9 % off at 2 km), and x_mu_s affine in s = mu_s / (1 + |mu_s|) over [mu_s_min, 1]:
-// texels 4 times denser at the horizon than at the zenith, where the light falls by decades as the sun
-// sets and changes slowly with a high sun (affine in mu_s, the ground's irradiance with the sun
-// on the horizon was 1.3 % low on 64 texels, 3 degrees below it 3.3 %); blended in log space
-// like the 4D table. Returns texel-index positions (x: mu_s axis, y: r axis).
+// (dense near the ground, where the Mie haze makes the light change within a kilometre), and
+// x_mu_s affine in s = mu_s / (1 + |mu_s|) over [mu_s_min, 1]: texels 4 times denser at the
+// horizon than at the zenith, where the light falls by decades as the sun sets and changes slowly
+// with a high sun; blended in log space like the 4D table (docs/parametrizations.md section 4).
+// Returns texel-index positions (x: mu_s axis, y: r axis).
 // x_mu_s itself, unclamped below mu_s_min (negative there), and its inverse (x clamped to [0, 1]).
 double sun_angle_x_mu_s(double mu_s_min, double mu_s);
 // The same with the table's constants taken once (a table looks up millions of suns).

@@ -58,9 +58,9 @@ enum class StorageFormat { float32, float16 };
 struct LutSizes {
   int transmittance_mu = 384;
   int transmittance_r = 256;
-  // Bruneton's 8 x 32 x 128 x 32 texels spent where the error tests showed they matter: with
-  // twilight integrated directly (LutSet::radiance_along) the table needs few sun angles and
-  // azimuths, and more view angles and radii (test_scattering.cpp).
+  // As many texels as Bruneton 2017's 8 x 32 x 128 x 32, spent differently: twilight is
+  // integrated directly (LutSet::radiance_along), so the table needs few sun angles and azimuths
+  // and more view angles and radii (docs/parametrizations.md section 5).
   int scattering_nu = 4, scattering_mu_s = 16, scattering_mu = 256, scattering_r = 64;
   int irradiance_mu_s = 64, irradiance_r = 16;
   StorageFormat format = StorageFormat::float32;  // in-scatter tables only: optical depth is always float32

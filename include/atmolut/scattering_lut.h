@@ -62,12 +62,12 @@ class ScatteringLut {
   // entries. Arguments outside the domain are clamped to its edge.
   //
   //
-  // Two departures from a plain multilinear blend (parametrization.h, "atmolut-scattering-v1"):
-  // the texels are blended in log space (twilight light falls exponentially as the sun sets, and
-  // a linear blend leaked it into the planet's shadow), and the light is stored divided by
-  // ray_length_factor (short rays, to the ground just below or to the top just above, carry
-  // light in proportion to their length, which the r axis does not resolve: interpolating the
-  // light itself doubled it 15 m above the ground).
+  // Two departures from a plain multilinear blend (parametrization.h, "atmolut-scattering-v1";
+  // docs/parametrizations.md section 3): the texels are blended in log space, so that twilight
+  // light, which falls exponentially as the sun sets, does not leak into the planet's shadow; and
+  // the light is stored divided by ray_length_factor, because short rays (to the ground just
+  // below, to the top just above) carry light in proportion to their length, which the r axis
+  // does not resolve.
   void lookup(double r, double mu, double mu_s, double nu, bool ray_hits_ground, Rgb* out) const;
   // The same in two steps, for many lookups along one (r, mu) with different suns (the nodes of
   // a bake's rays): the r and mu parts (and the ray-length factor) are taken once.
