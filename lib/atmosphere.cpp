@@ -70,8 +70,8 @@ Rgb Atmosphere::transmittance_to_point_sun(double r, double mu_s) const {
 }
 
 Rgb Atmosphere::transmittance_to_sun(double r, double mu_s) const {
-  // Eight chords: across a disk cut by the horizon the transmittance spans decades, and 8
-  // chords hold the converged average within 0.05 % (test_lut.cpp, sun-disk test).
+  // Eight chords: across a disk cut by the horizon the transmittance spans decades, and a short
+  // rule misses the average (test_lut.cpp, sun-disk test).
   static const detail::GaussLegendre rule(8);
   r = clamp_radius(r, params_.bottom_radius, params_.top_radius);
   return detail::sun_disk_average<Rgb>(r, mu_s, params_.bottom_radius, params_.sun_angular_radius, rule,

@@ -12,17 +12,10 @@ namespace atmolut {
 namespace {
 
 // The full-shell grid the orders of scattering run on (exact), or that the irradiance is taken
-// from (fast, none: it needs little). test_multiple measures what it costs and buys. The orders'
-// sun axis has 64 texels: each order's ray integral reads the last one's density along the ray,
-// where in twilight the sun's cosine sweeps across texels over which the light falls by
-// decades; with 32, earth's 72 Monte Carlo views measured p95 1.3 %, max 2.8 %, with 64 0.85 %
-// and 1.7 % (mars 4.1 and 4.8 %, 2.1 and 7.0 %), measured before the density's azimuthal
-// series. The stored table (kMultipleTableGrid) keeps the 64: at 32 its own interpolation,
-// against the same orders stored on 128 x 256 (mu_s x mu), measured p95 0.65 %, p99 1.2 %, max
-// 2.4 % of the sky on 6000 mars views (a third in the horizon band, a third in twilight), at 64
-// 0.14 %, 0.34 % and 0.97 % (48: 0.23 %, 0.53 %, 1.2 %); order 2 of a mars ground view 3 degrees
-// above the horizon, sun 30 degrees, was 1.2 % lower at 32 than at 64. 64 view texels instead of 128 (the same bytes) measured p99
-// 3.2 %, max 9.4 % there: the horizon band needs them.
+// from (fast, none: it needs little); test_multiple measures what it costs and buys. The orders'
+// grid and the stored table (kMultipleTableGrid) have 64 sun texels, because in twilight the
+// sun's cosine sweeps along a ray across texels over which the light falls by decades, and 128
+// view texels for the horizon band (docs/parametrizations.md section 7).
 constexpr ScatteringSizes kOrdersGrid{8, 64, 128, 32};
 constexpr ScatteringSizes kMultipleTableGrid{8, 64, 128, 32};
 constexpr ScatteringSizes kIrradianceGrid{8, 16, 64, 16};
@@ -124,10 +117,9 @@ LutSet bake(const AtmosphereParams& params, const BakeOptions& options) {
     }
   }
   if (aux_table) {
-    // The orders resampled onto the declared cameras and suns at multiple_table_sizes: folded
-    // into the scattering table's 4 nu x 16 mu_s texels, the twilight (where the light of the
-    // orders falls by decades over a few degrees of sun) lost up to 5.5 % on earth's 72 Monte
-    // Carlo views; at 8 x 32, 2.8 % (orders on 32 mu_s texels; 1.7 % on 64).
+    // The orders resampled onto the declared cameras and suns at multiple_table_sizes, in a table
+    // of their own: the scattering table's 4 nu x 16 mu_s texels cannot follow the twilight, where
+    // the light of the orders falls by decades over a few degrees of sun.
     detail::MultipleSource orders;
     orders.table = &*aux_table;
     tables.multiple = detail::bake_scattering(atmosphere, fine, multiple_table_sizes(params, fine.r_min == fine.r_max), orders,

@@ -64,9 +64,8 @@ void write_prepared(const PreparedTable& t, const AtmosphereParams& params, cons
 void write_image_to(const fs::path& file, const ExrImage& image, const AtmosphereParams& params) {
   const size_t nc = image.channels.size();
   Imf::Header header(image.width, image.height);
-  // Half floats deflate to about half their size (earth's default table: 25.4 MB to 13.9 MB).
-  // Float32 texels barely do (50.6 MB to 45.8 MB) at five times the write time (1.25 s against
-  // 0.31 s) and no faster a load: stored raw.
+  // Half floats deflate to about half their size; float32 texels barely deflate, write several
+  // times slower and load no faster: stored raw (docs/file-format.md section 5).
   header.compression() = image.halves ? Imf::ZIP_COMPRESSION : Imf::NO_COMPRESSION;
   header.lineOrder() = Imf::INCREASING_Y;
   const Imf::PixelType type = image.halves ? Imf::HALF : Imf::FLOAT;

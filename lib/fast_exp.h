@@ -1,7 +1,7 @@
 #pragma once
 // exp of a handful of floats at once, four per SIMD register. A table lookup ends in up to 18 exps
 // (log-space texels, log-space optical-depth columns, exp(-optical depth)); libm's expf is one
-// call per value and was a fifth of a sky pixel's cost. A shader has exp in hardware; this is the
+// call per value, a large part of a lookup's cost. A shader has exp in hardware; this is the
 // CPU's stand-in for it. GCC and Clang vector extensions (SSE2 on x86-64, NEON on arm64); other
 // compilers take libm's expf.
 #include <cmath>

@@ -89,12 +89,11 @@ void OpticalDepthLut::channel_columns_at(const RadiusRow& row, double x, float (
   const size_t i10 = (size_t(y1) * mu_texels_ + x0) * nc, i11 = (size_t(y1) * mu_texels_ + x1) * nc;
   const float *l00 = &log_texels_[i00], *l01 = &log_texels_[i01], *l10 = &log_texels_[i10], *l11 = &log_texels_[i11];
   // Bilinear in log(column): columns vary exponentially with the lowest altitude a ray reaches,
-  // which a linear blend of 256 texels across the horizon band gets wrong by up to 2 % in
-  // transmittance; the log blend is exact for one exponential layer along mu. Where a corner
-  // is 0 (-inf here; the ozone column of a ray that stays above the layer) that channel blends
-  // linearly instead. Single precision: the texels are floats. All channels at once, four
-  // wide: the loads run past the texel's channels into the next texel (or the padding), and
-  // those lanes are dropped.
+  // which a linear blend across the horizon band gets wrong; the log blend is exact for one
+  // exponential layer along mu. Where a corner is 0 (-inf here; the ozone column of a ray that
+  // stays above the layer) that channel blends linearly instead. Single precision: the texels
+  // are floats. All channels at once, four wide: the loads run past the texel's channels into
+  // the next texel (or the padding), and those lanes are dropped.
   const float gx = static_cast<float>(fx), gy = static_cast<float>(fy);
   detail::Float4 a, b, c, d;
   std::memcpy(&a, l00, sizeof a);
@@ -133,7 +132,9 @@ Columns OpticalDepthLut::column_along(double r, double mu, double d, bool ray_hi
 }
 
 Columns baked_columns(const AtmosphereParams& params, double r, double mu, double d) {
-  static const detail::GaussLegendre rule(10);  // 9e-8 relative against the reference; 12 gave 8e-9 at 15 % more time
+  // 10 nodes a piece: about 1e-7 relative against the reference, far below the table's
+  // interpolation error.
+  static const detail::GaussLegendre rule(10);
   Columns total;
   if (!(d > 0.0)) return total;
   // Reused per thread: a bake calls this once per texel, and allocation would dominate.

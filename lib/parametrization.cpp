@@ -102,17 +102,15 @@ double scattering_mu_index_from_distance(double bottom_radius, double top_radius
     // Distance to the ground, from r - R_g (straight down) to rho (the horizon).
     const double d_min = r - bottom_radius, d_max = rho;
     const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
-    // sqrt, as for the sky half: near the nadir d - d_min grows with the square of the angle
-    // (a linear map gave the cone within 26 degrees of the nadir one texel at the top; the
-    // orders of scattering lost 16 % of the light they send up in a plane-parallel atmosphere).
+    // sqrt, as for the sky half: near the nadir d - d_min grows with the square of the angle, and
+    // a linear map would leave the cone about the nadir one texel wide.
     return half_last * (1.0 - std::sqrt(x));
   }
   // Distance to the top, from R_t - r (straight up) to rho + H (the horizon).
   const double d_min = top_radius - r, d_max = rho + H;
   const double x = d_max > d_min ? std::clamp((d - d_min) / (d_max - d_min), 0.0, 1.0) : 0.0;
-  // sqrt: near the zenith d - d_min grows with the square of the angle, so a linear map gave
-  // the whole cone within 28 degrees of the zenith a single texel interval at the ground (on a
-  // 1e9 m planet the table was 20 % low at 60 degrees; now 0.05 %).
+  // sqrt: near the zenith d - d_min grows with the square of the angle, and a linear map would
+  // leave the cone about the zenith one texel wide (docs/parametrizations.md section 7).
   return mu_texels / 2 + half_last * std::sqrt(x);
 }
 
@@ -195,12 +193,11 @@ double scattering_nu_from_x(double mu, double mu_s, double x) {
 
 double ray_length_factor(double bottom_radius, double top_radius, double d) {
   const double x = std::max(d, 0.0) * 8.0 / (top_radius - bottom_radius);
-  // 1 - e^-x without libm (whose expm1 was a twentieth of a sky pixel's cost, and exp half that):
-  // below x = 1/4 its series to x^7 (relative error under x^7 / 8! = 1.5e-9), above it the
-  // float exp4 (relative error 3e-7 against 1 - e^-x > 0.22: the float texels' own). Bake and
-  // lookup share this function, so its error cancels.
-  // (Multiplied by the reciprocals: the compiler keeps a division by 3, 5, 6 or 7 exact, and
-  // five in a row were a chain of some 70 cycles.)
+  // 1 - e^-x without libm (its expm1 and exp are a large part of a lookup's cost): below x = 1/4
+  // its series to x^7 (relative error under x^7 / 8! = 1.5e-9), above it the float exp4 (relative
+  // error 3e-7 against 1 - e^-x > 0.22: the float texels' own). Bake and lookup share this
+  // function, so its error cancels. The series multiplies by reciprocals: the compiler keeps a
+  // division by 3, 5, 6 or 7 exact, and divisions in a row are a long latency chain.
   if (x < 0.25) {
     constexpr double k3 = 1.0 / 3.0, k5 = 1.0 / 5.0, k6 = 1.0 / 6.0, k7 = 1.0 / 7.0;
     return x * (1.0 - x * 0.5 * (1.0 - x * k3 * (1.0 - x * 0.25 * (1.0 - x * k5 * (1.0 - x * k6 * (1.0 - x * k7))))));
@@ -212,10 +209,7 @@ double ray_length_factor(double bottom_radius, double top_radius, double d) {
 namespace {
 // s = mu_s / (1 + |mu_s|), ds/dmu_s = 1 / (1 + |mu_s|)^2: texels 4 times denser at the horizon
 // than at the zenith, for one division (the fast bake looks the transfer table up some 40
-// million times). Against mu_s itself: the ground's irradiance with the sun 3 degrees down
-// 3.3 % -> 1.7 % low. asinh(4 mu_s), as dense and straighter through the twilight, gave 1.1 %
-// but cost the fast bake 0.3-0.5 s (std::asinh, or a log and a square root); mu_s / sqrt(1 +
-// 1.52 mu_s^2), as dense at the zenith but less at the horizon, 2.0 %.
+// million times). The maps measured against it: docs/parametrizations.md section 7.
 double sun_angle_s(double mu_s) { return mu_s / (1.0 + std::abs(mu_s)); }
 double sun_angle_mu_s_of_s(double s) { return s / (1.0 - std::abs(s)); }
 }  // namespace

@@ -40,7 +40,7 @@ struct GaussLegendre;
 // u = ln(1 + s / l) (s the distance from that point, l the distance over which the densest
 // component falls by e), so Gauss-Legendre in u samples the steep end densely.
 // share_at_kinks: the pieces between kinks share the rule's node count in proportion to their
-// length in u (at least 3 each) instead of taking the rule each. For an in-scatter integral,
+// length in u (at least 4 each) instead of taking the rule each. For an in-scatter integral,
 // whose integrand holds the kinked densities only inside columns (transmittances, smooth to
 // first order across the ozone layer's kinks): the cuts keep the quadrature's order, and the
 // ray costs about as many nodes as one without the layer.

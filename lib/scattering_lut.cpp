@@ -340,7 +340,7 @@ Rgb SunAngleTable::lookup(const RadiusWeights& wy, double mu_s, LightShape* shap
   }
   // Below a transfer table's lowest sun (twice the top's horizon dip, deep in the planet's
   // shadow) the light keeps falling as it does between the first two texels, log-linearly,
-  // where the edge texel held would light a night sky at about 1e-6 of the day's.
+  // rather than holding the edge texel's value, which would light the night sky.
   if (kind_ == SunAngleTableKind::multiple_transfer && mu_s < mu_s_min_) {
     const float below = static_cast<float>(x_mu_s * (mu_s_texels_ - 1));  // < 0, in texels
     const float* t = blend_texels_.data();
