@@ -28,7 +28,7 @@ std::vector<RadialRay> hard_radial_rays(const AtmosphereParams& p) {
 
 struct PresetBound {
   const char* name;
-  double p99, max;  // set just above what was measured (see the issue note)
+  double p99, max;  // set just above what was measured (docs/accuracy.md section 4)
 };
 // GetParam() as the preset, not as raw bytes.
 void PrintTo(const PresetBound& b, std::ostream* os) { *os << b.name; }
@@ -49,7 +49,7 @@ TEST_P(OpticalDepthAccuracy, TransmittanceAgainstReference) {
   EXPECT_EQ(e.non_finite, 0u);
   EXPECT_LE(e.p99, bound.p99);
   EXPECT_LE(e.max, bound.max);
-  // The targets of the issue, for the record: p99 <= 0.1 %, max <= 0.5 %.
+  // The targets (docs/accuracy.md section 4): p99 <= 0.1 %, max <= 0.5 %.
   EXPECT_LE(e.p99, 1e-3);
   EXPECT_LE(e.max, 5e-3);
   // Every value is a transmittance.

@@ -110,7 +110,7 @@ AtmosphereParams with_mode(AtmosphereParams p, MultipleScattering mode, int orde
 
 struct Bounds {
   const char* name;
-  double exact_p95, exact_max, fast_p95, fast_max;  // just above what was measured (issue note)
+  double exact_p95, exact_max, fast_p95, fast_max;  // just above what was measured (docs/accuracy.md section 8.1)
 };
 // GetParam() as the preset, not as raw bytes.
 void PrintTo(const Bounds& b, std::ostream* os) { *os << b.name; }
@@ -149,38 +149,18 @@ TEST_P(MultipleScatteringMonteCarlo, ExactAndFastAgainstMonteCarlo) {
 // fast's bounds: its figures against cached 0.5 % (earth) and 1 % (mars) runs, p95 3.1 % and
 // 23.9 %, max 17.2 % and 49.8 %, plus that noise.
 // exact's: against 0.5 % runs (at least 2^20 paths; mars's two darkest nadir views to 0.15 %),
-// earth p95 0.74 %, max 1.4 %, mars 1.25 % and 1.5 % (mars's bounds are the earlier code's: the
-// long label was not rerun since, and its darkest views can come out low).
+// earth p95 0.74 %, max 1.4 %, mars 1.25 % and 1.5 % (docs/accuracy.md section 8.1). These
+// runs predate the present code; mars's bounds leave room, as its darkest views can come out low.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          ::testing::Values(Bounds{"earth", 0.011, 0.021, 0.035, 0.18}, Bounds{"mars", 0.019, 0.025, 0.25, 0.52},
                                            Bounds{"seed", 1.0, 1.0, 1.0, 1.0}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 #else
-// Measured with the Monte Carlo at <= 2 % standard error (so the figures include that noise):
-// earth exact p95 2.3e-2 max 4.8e-2 (2.4e-2 and 4.7e-2 before the orders' density was kept per
-// unit scattering coefficient; 4.7e-2 and 9.2e-2 with the orders on 32 sun texels and
-// folded into the scattering table's 4 nu x 16 mu_s texels), fast p95 4.36e-2 max 0.173 (5.03e-2
-// and 0.172 with the transfer table's suns affine in mu_s; 5.05e-2
-// and 0.186 before order 1's light had its own grid and Mie peak; 6.3e-2
-// and 0.232 with isotropic intermediate orders, each order reflecting its own light on the
-// ground and the transfer's suns over [-1, 1]; 8.1e-2 and
-// 0.203 on 6 + 6 zenith x 8 azimuth transfer directions; 0.151 and 0.559 with an isotropic last
-// scattering and order 1's light taken isotropic too, 0.18 and 0.58 with Hillaire's geometric
-// series besides); mars exact p95 3.0e-2 max 6.0e-2 (3.0e-2 and 7.1e-2 with 8 density zenith nodes
-// below the horizon and 32 stored sun texels; 2.8e-2 and 6.9e-2 before the density per
-// unit scattering coefficient, within this noise: on 8 views against 0.2-0.4 % runs it took the
-// mean error from 0.96 % to 0.68 %, the largest from 2.5 % to 1.8 %; 4.3e-2 and 7.7e-2
-// with the density's Mie sums over its directions instead of azimuthal series and 8 zenith
-// nodes above the horizon, 6.4e-2 and 0.136 with 16 density azimuths and the folded orders,
-// 0.147 and 0.34 before orders 2 and 3 got their Mie product kernels), fast p95 0.228 max 0.505
-// (0.227 and 0.527 with the suns affine in mu_s; 0.294 and 0.666 before order 1's Mie peak was kept apart and its light got its own grid;
-// 0.310 and 0.733 before that stop's three changes; 0.461 and 0.90 isotropic). The 2 % noise hides the
-// issue's targets (exact 1 % p95, 2 % max): 0.3-0.5 % runs (before the density per unit
-// scattering coefficient) measure earth exact p95 0.96-0.98 %, max 1.65-1.9 % (met); mars p95
-// 1.7 %, max 2.2 % (not met); fast (target 5 % p95) earth p95
-// 3.1 %, max 17.2 % (0.5 % Monte Carlo), mars 24 % and 50 % (1 %): its orders scatter the light
-// to l = 2 only (order 1's Mie peak apart), too little for the forward peak of the later orders
-// in mars's dust and in twilight.
+// Measured with the Monte Carlo at <= 2 % standard error (the figures include that noise):
+// earth exact p95 2.3e-2, max 4.8e-2; fast 4.36e-2 and 0.173; mars exact 3.0e-2 and 6.0e-2; fast
+// 0.228 and 0.505. The targets (exact 1 % p95, 2 % max; fast 5 % p95) need the long label's
+// tight runs (docs/accuracy.md section 8.1). fast's orders scatter the light to l = 2 only
+// (order 1's Mie peak apart), too little for the forward peak of mars's dust and of twilight.
 INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
                          ::testing::Values(Bounds{"earth", 0.026, 0.05, 0.046, 0.18}, Bounds{"mars", 0.031, 0.062, 0.235, 0.53}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
@@ -190,16 +170,9 @@ INSTANTIATE_TEST_SUITE_P(Presets, MultipleScatteringMonteCarlo,
 // ozone) the fast mode's isotropic model is exact: a point's light of orders >= 2 is a function
 // of (r, mu_s) alone and scatters the same way into every view. What is left is its numerics
 // (the 32 x 32 transfer table, order 1 on 16 + 8 zenith x 8 azimuths and the later orders on
-// 8 + 8 x 6, the 4D table), so this
-// bounds them without the phase-function approximation. The orders iterated across the table
-// measured (at 1 % Monte Carlo error, 36 views, 6 + 6 zenith x 8 azimuths) p50 1.1 %, p95 4.0 %,
-// max 5.7 %; Hillaire's geometric series, which takes each point's neighbours as lit as the point
-// itself, p50 2.0 %, p95 8.2 %, max 10.3 %; exact p50 0.4 %, p95 1.4 %, max 2.8 %. In CI (2 %, 36
-// views): fast p95 3.6 %, max 3.8 %, against exact's 3.0 % and 3.6 %: within the Monte Carlo's
-// noise (3.8 % and 4.0 % with the transfer table's suns affine in mu_s; 3.3 % and 3.6 % with order 1's light on the gather's 8 + 8 x 6 directions, which its
-// own grid test finds 10 % off on earth; 3.8 % and 4.5 % while each order reflected its own
-// light on the ground, leaving the single-scattered sky's reflection out, and the transfer's
-// suns spanned [-1, 1]; 4.5 % and 6.0 % on 6 + 6 x 8 directions).
+// 8 + 8 x 6, the 4D table), so this bounds them without the phase-function approximation. In CI
+// (2 %, 36 views): fast p95 3.6 %, max 3.8 %, exact 3.0 % and 3.6 %: within the Monte Carlo's
+// noise.
 static AtmosphereParams isotropic_earth() {
   AtmosphereParams p = preset("earth");
   Component iso = *p.rayleigh;
@@ -240,14 +213,7 @@ static Quantiles fast_against_exact(const AtmosphereParams& p, const char* name)
 // The same atmosphere over a bright ground (albedo 0.8), fast against exact on the 72 views, no
 // Monte Carlo: most of the light of orders >= 2 near the ground has been reflected there, so
 // this checks which order each reflection of the fast mode's transfer belongs to. Measured p50
-// 1.4e-3, p95 2.1e-2 (max 4.0e-2, deep twilight) since exact's stored table has 64 sun texels
-// (with 32, whose own interpolation error, p99 1.2 % on mars's views, partly cancelled fast's on
-// its 16: 1.5e-3 and 1.7e-2; 1.8e-3 and 2.4e-2, max 7.6e-2, with the transfer
-// table's suns affine in mu_s; 1.6e-3 and 2.5e-2 before the orders' density
-// was kept per unit scattering coefficient; 1.8e-3 and 1.9e-2 with order 1's light on the
-// gather's directions, 1.8e-3 and 2.1e-2 on 24 + 24 x 48: the p95 moves with a few twilight
-// views); 4.2e-2 and 0.158 when each order reflected its own light on the ground, which left
-// the single-scattered sky's reflection out.
+// 1.4e-3, p95 2.1e-2 (max 4.0e-2, deep twilight).
 TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
   AtmosphereParams p = isotropic_earth();
   p.ground_albedo = Rgb(0.8);
@@ -259,11 +225,8 @@ TEST(MultipleScatteringIsotropic, FastReflectsEachOrderOnceOverABrightGround) {
 // Rayleigh's phase function has no harmonic above l = 2, so the fast mode's orders, each scattered
 // into the next through the light's first two moments, scatter as the true phase function does:
 // in an atmosphere of Rayleigh alone (no Mie, no ozone) fast against exact measures p50 1.7e-3,
-// p95 9.4e-3 (max 3.9e-2, twilight) against exact's table on 64 sun texels (1.5e-3 and 9.5e-3 on
-// 32; 1.7e-3 and 1.5e-2 with the transfer table's suns affine in
-// mu_s); 1.8e-3 and 2.0e-2 with order 1's light on the gather's
-// directions, 2.7e-3 and 2.6e-2 with the intermediate orders scattered isotropically too
-// (Hillaire 2020).
+// p95 9.4e-3 (max 3.9e-2, twilight). Hillaire 2020 scatters the intermediate orders
+// isotropically; that would not be exact here.
 TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
   AtmosphereParams p = preset("earth");
   p.mie.reset();
@@ -278,8 +241,7 @@ TEST(MultipleScatteringRayleigh, FastOrdersScatterAsRayleighDoes) {
 // views (the difference of the sky with and without multiple scattering): the density is kept
 // per unit scattering coefficient, whose blend across radii has no bias, where the density
 // itself falls exponentially with altitude, quadratically along the rho axis, and its blend came
-// out low. Measured p50 1.0e-3, p95 1.5e-2 (max 2.4e-2); blending the density itself 5.2e-3 and
-// 2.2e-2, max 2.8e-2 (mars, another quantile: p50 2.3e-3 and 5.0e-3, max 2.2e-2 and 3.9e-2).
+// out low. Measured p50 1.0e-3, p95 1.5e-2 (max 2.4e-2).
 TEST(OrdersOfScattering, DensityBlendsAcrossRadiiWithoutBias) {
   AtmosphereParams p = with_mode(preset("earth"), MultipleScattering::exact, 2);
   std::vector<std::vector<RadianceTransmittance>> order2(2);
@@ -317,10 +279,8 @@ static const LutSet& plane_parallel_luts() {
 // Energy is conserved exactly there: the flux leaving through the top plus the sky's flux on
 // the ground equals the scattered flux E (1 - T). Both fluxes from the LUT's radiance (all
 // orders) by a 48-node Gauss-Legendre rule in mu (the radiance is azimuth-symmetric). Exact,
-// no Monte Carlo: it tests the orders of scattering as a whole. Measured residuals +0.23 %,
-// +0.21 %, +0.20 % of the scattered flux (R, G, B) at these sizes (-0.1 % at the default 256 x
-// 64); before the ground half of the mu axis got its sqrt mapping the LUT lost 2.9 %, 3.9 % and
-// 5.9 % (16 % of the multiple scattering that goes up: the nadir cone was one texel).
+// no Monte Carlo: it tests the orders of scattering as a whole. Measured residuals +0.24 %,
+// +0.24 %, +0.25 % of the scattered flux (R, G, B) at these sizes (docs/accuracy.md section 8.3).
 TEST(MultipleScatteringMonteCarlo, LutConservesEnergyInAPlaneParallelAtmosphere) {
   const LutSet& luts = plane_parallel_luts();
   const AtmosphereParams& p = luts.params();
@@ -374,8 +334,7 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
     std::printf("ground irradiance channel %d: sky lut %.5f mc %.5f (+- %.5f), direct lut %.5f reference %.5f (of E)\n", c,
                 sky[c] / e, mc.radiance[c] / e, mc.standard_error[c] / e, direct[c] / e, t[c]);
     // Measured: the LUT's sky irradiance is within 0.1 % of the Monte Carlo's (R, G, B;
-    // standard error 0.8-1 %). With only the sky half's sqrt mu mapping it was 0.4-2.2 % low,
-    // before it 10-15 % (on this planet the table was 20 % low at 60 degrees from the zenith).
+    // standard error 0.8-1 %).
     EXPECT_NEAR(sky[c], mc.radiance[c], 3.0 * mc.standard_error[c] + 0.005 * mc.radiance[c]);
     EXPECT_NEAR(direct[c] / e, t[c], 1e-3 * t[c]);
   }
@@ -389,8 +348,7 @@ TEST(MultipleScatteringMonteCarlo, IrradianceLutAgreesWithGroundIrradiance) {
 //   ground, view 75 deg, sun 30 deg, az 180: Monte Carlo within 0.4 % of the quadrature, LUT
 //     2.8 %, 2.7 %, 2.1 % low;
 //   ground, view 87 deg, sun 80 deg, facing the sun: Monte Carlo within 1 %, LUT 2.1 %, 1.5 %,
-//     1.2 % low (10.5 %, 4.6 %, 2.1 % before the Mie-by-Mie term got its exact product kernel:
-//     the two forward peaks overlap between the density's directions);
+//     1.2 % low;
 //   10 km, view 5 deg, sun 96 deg (twilight; the quadrature converges slowly there, 24 + 24 x 48
 //     x 24 moves it up to 3 %): Monte Carlo within 1.3 standard errors (4-6 % each), LUT -3.7 %,
 //     -4.5 %, +6.0 %.
@@ -469,11 +427,9 @@ TEST(LongMultipleScattering, OrderTwoAgainstDirectQuadrature) {
 
 // The fast mode's order 1 light (the transfer's order 2 Psi and all that follows from it) on its
 // grid, 16 + 8 zenith nodes x 8 azimuths with Mie's peak on 96, against 24 + 24 x 48: Psi over
-// the transfer table measures p95 9.0e-3 (earth) and 2.3e-2 (mars), p99 2.3e-2 and 4.8e-2 (5.4e-3
-// and 1.9e-2 at p95 with its suns affine in mu_s, which put fewer of its texels in twilight,
-// where the light is hardest to gather); on the later orders' 8 + 8 x 6 it measures 0.12 and 0.21
-// (0.30 on mars with Mie's product on the 6 azimuths themselves). Relative to max(Psi, 1e-4 of
-// the channel's brightest texel).
+// the transfer table measures p95 9.0e-3 (earth) and 2.3e-2 (mars), p99 2.3e-2 and 4.8e-2; the
+// later orders' 8 + 8 x 6 grid 0.12 and 0.21 at p95. Relative to max(Psi, 1e-4 of the channel's
+// brightest texel).
 TEST(TransferTable, OrderOneLightConvergedOnItsGrid) {
   for (const char* name : {"earth", "mars"}) {
     AtmosphereParams p = preset(name);

@@ -46,7 +46,7 @@ AtmosphereParams single_only(const char* name) {
 struct SingleBound {
   const char* name;
   int views;
-  double p99, max;  // set just above what was measured (see the issue note)
+  double p99, max;  // set just above what was measured (docs/accuracy.md section 5)
 };
 // GetParam() as the preset, not as raw bytes.
 void PrintTo(const SingleBound& b, std::ostream* os) { *os << b.name; }
@@ -65,9 +65,10 @@ TEST_P(SingleScatteringLut, AgainstReference) {
   std::vector<ViewRay> rays;
   for (const ViewAngles& v : scattering_test_views(p, bound.views, 2024, p.scene.max_sun_zenith_deg))
     rays.push_back(v.ray(p));
-  // The issue's named case: the horizontal ray at the ground with the sun on the horizon. (Not
-  // azimuth 180: looking exactly away from a sun exactly on the horizon, the whole ray lies on
-  // the shadow cylinder's surface, a knife edge where lit or dark is decided by rounding.)
+  // The named case (docs/accuracy.md section 5): the horizontal ray at the ground with the sun
+  // on the horizon. (Not azimuth 180: looking exactly away from a sun exactly on the horizon, the
+  // whole ray lies on the shadow cylinder's surface, a knife edge where lit or dark is decided
+  // by rounding.)
   for (double az : {0.0, 45.0, 90.0, 135.0})
     rays.push_back(view_ray_from_angles(p.bottom_radius, 0.0, 90.0 * kDeg, 90.0 * kDeg, az * kDeg, -1.0));
   const size_t measured = rays.size();
@@ -233,11 +234,8 @@ TEST(SkyIrradiance, LutAgainstReference) {
       for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(lut[c] - ref[c]) / std::max(ref[c], 1e-3 * scale[c]));
       std::printf("sky irradiance alt %.0f sun %.0f: lut %.4e ref %.4e (blue) error %.3e\n", alt, sun_deg, lut[2], ref[2], err);
       errors.push_back(err);
-      // Measured: sun up to 80 degrees at most 1.2e-2; 89-93 degrees (twilight) 7.7e-3 to 4.2e-2
-      // (2.0e-2 to 7.6e-2 with the table's suns affine in mu_s; 256 such texels give 1.8e-3 at
-      // the ground with the sun 3 degrees down, 64 r texels 4e-4 at 20 km with the sun overhead:
-      // what is left is the table's interpolation, the LUT's sky integrated finely is within
-      // 1e-5 of the reference's).
+      // Measured: sun up to 80 degrees at most 1.2e-2; 89-93 degrees (twilight) 7.7e-3 to 4.2e-2:
+      // the table's interpolation (docs/accuracy.md section 7).
       EXPECT_LE(err, sun_deg <= 80.0 ? 1.3e-2 : 4.5e-2) << "alt " << alt << " sun " << sun_deg;
     }
   const ErrorSummary e = summarize_errors(errors);
@@ -390,8 +388,8 @@ TEST(InScatter, Float16StorageMatchesFloat32) {
       if (a[c] > 0.0) worst = std::max(worst, std::abs(b[c] - a[c]) / a[c]);
   }
   std::printf("float16 against float32: worst relative difference %.3e\n", worst);
-  // Measured 3.4e-3: half's relative rounding is 4.9e-4 down to 2e-9 of a quantity's maximum,
-  // and coarser below (subnormals), where the deepest twilight texels of the table sit.
+  // Measured 3.3e-4: half's relative rounding is 4.9e-4 down to about 4e-9 of a quantity's
+  // maximum, coarser below (subnormals), where the deepest twilight texels of the table sit.
   EXPECT_LE(worst, 5e-3);
   EXPECT_NE(f16.scattering()->texels(), f32.scattering()->texels());  // it really was rounded
 }
