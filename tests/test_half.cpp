@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Imath/half.h>
@@ -65,6 +66,14 @@ TEST(HalfFloat, EdgeCases) {
   EXPECT_EQ(round_to_half(0x1.4p-24f), 0x1p-24f);
   EXPECT_EQ(round_to_half(1.0f + 0x1p-11f), 1.0f);                // tie to even
   EXPECT_EQ(round_to_half(1.0f + 0x1.8p-11f), 1.0f + 0x1p-10f);   // above the tie
+  // Ties to even where rounding away from zero would give the odd neighbour (GLM's rounding).
+  EXPECT_EQ(round_to_half(2049.0f), 2048.0f);
+  EXPECT_EQ(round_to_half(-2049.0f), -2048.0f);
+  EXPECT_EQ(round_to_half(2051.0f), 2052.0f);
+  EXPECT_EQ(round_to_half(16392.0f), 16384.0f);  // half_quantity_scales relies on this one
+  EXPECT_EQ(round_to_half(65488.0f), 65472.0f);  // the largest finite tie
+  EXPECT_EQ(round_to_half(0x1.4p-23f), 0x1p-23f);  // a subnormal tie (2.5 steps of 2^-24)
+  EXPECT_TRUE(std::signbit(round_to_half(-0x1p-25f)));
   EXPECT_TRUE(std::signbit(round_to_half(-1e-30f)));
   EXPECT_TRUE(std::isnan(round_to_half(std::numeric_limits<float>::signaling_NaN())));
 }
@@ -94,11 +103,12 @@ TEST(HalfFloat, ManyFloatsMatchImath) {
     const auto bits = static_cast<std::uint32_t>(state >> 32);
     ASSERT_TRUE(same_as_imath(std::bit_cast<float>(bits)));
   }
-  // Dense near the half range's ends, where the rounding changes form.
-  for (float start : {0x1p-26f, 0x1p-15f, 0x1p-14f, 32768.0f, 65000.0f})
-  {
-    float v = start;
-    for (int i = 0; i < 20000; ++i, v = next_up(v)) ASSERT_TRUE(same_as_imath(v));
+  // Every float of the binades where the rounding changes form: underflow and the smallest
+  // subnormal, the largest subnormals (rounding up onto the smallest normal), and the top binade
+  // with the overflow to infinity.
+  for (auto [lo, hi] : {std::pair{0x1p-26f, 0x1p-24f}, std::pair{0x1p-15f, 0x1p-14f}, std::pair{32768.0f, 65536.0f}}) {
+    for (std::uint32_t bits = std::bit_cast<std::uint32_t>(lo); bits <= std::bit_cast<std::uint32_t>(hi); ++bits)
+      ASSERT_TRUE(same_as_imath(std::bit_cast<float>(bits)));
   }
 }
 
