@@ -12,6 +12,12 @@ namespace atmolut::detail {
 
 namespace {
 
+// Our own rounding, not a kept library's: GLM's packHalf1x16 rounds ties away from zero (30,720
+// normal and 1,024 subnormal ties of the 2^32 floats come out one half-ulp off, e.g. 2049 ->
+// 2050, 16392 -> 16400, which half_quantity_scales relies on rounding down), and Imath's half,
+// which rounds ties to even, is OpenEXR's and may not enter the core. tests/test_half.cpp holds
+// this equal to Imath's.
+
 // binary32 fields: 1 sign bit, 8 exponent bits (bias 127), 23 mantissa bits. binary16 keeps 10
 // mantissa bits (bias 15), so a normal half is a float whose 13 lowest mantissa bits are 0.
 constexpr std::uint32_t kSignBit = 0x80000000u;
@@ -26,8 +32,6 @@ constexpr std::uint32_t kHalfOverflow = (127u + 16u) << 23;
 // Below 2^-25 (half the smallest subnormal half, 2^-24) a value rounds to zero; 2^-25 itself is
 // a tie that goes to the even neighbour, zero.
 constexpr std::uint32_t kHalfUnderflowExponent = 127u - 25u;
-
-constexpr double kLargestScaled = 32768.0;  // 2^15
 
 float from_bits(std::uint32_t bits) { return std::bit_cast<float>(bits); }
 
