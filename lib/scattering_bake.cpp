@@ -12,9 +12,11 @@
 
 #include "atmolut/geometry.h"
 #include "atmolut/parametrization.h"
+#include "bake_grid.h"
 #include "parallel.h"
 #include "quadrature.h"
 #include "ray_partition.h"
+#include "transfer_sums.h"
 
 namespace atmolut::detail {
 
@@ -22,114 +24,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The orders of scattering's directions about each point (bake_orders_of_scattering): azimuths,
-// and zenith nodes above and below the horizon.
-constexpr int kDensityAzimuths = 24, kDensityZenithSky = 12, kDensityZenithGround = 16;
-// Azimuths on which order 2's and 3's peaked light is taken (see the density), and the fast
-// mode's order 1 Mie light.
-constexpr int kPeakedAzimuths = 4 * kDensityAzimuths;
+// The orders of scattering's zenith nodes above and below the horizon about each point
+// (bake_orders_of_scattering; its azimuths: kDensityAzimuths).
+constexpr int kDensityZenithSky = 12, kDensityZenithGround = 16;
 // The fast mode's later orders' gather: zenith nodes above and below the horizon, azimuths.
 constexpr int kGatherZenith = 8, kGatherAzimuths = 6;
-
-
-// Gauss-Legendre directions over the sphere, split at the horizon of radius r so that no node
-// straddles the jump between sky and ground radiance; azimuth phi about the zenith from the
-// sun's vertical plane. Weights are solid angles (sum 4 pi).
-// even_in_azimuth: for an integrand that depends on the direction only through mu and nu (the
-// light of a sky lit by one sun, not a view's phase function), which is even in phi: only the
-// azimuths in (0, pi) are made, each with twice the weight. Their mirror images in the sun's
-// vertical plane would give the same values, so the sums are the same at half the cost.
-// ground_mu_per_part (if > 0): zenith nodes below the horizon, where they differ from above.
-// Directions come ring by ring (one zenith node, then its azimuths in order).
-struct Direction {
-  double mu, sin_theta, cos_phi, sin_phi, weight;
-  bool hits_ground;
-};
-void sphere_directions(double r, double bottom_radius, int mu_per_part, int phi_count, bool upper_hemisphere_only,
-                       bool even_in_azimuth, std::vector<Direction>& out, int ground_mu_per_part = 0) {
-  const bool mirrored = even_in_azimuth && phi_count % 2 == 0;
-  const int phi_made = mirrored ? phi_count / 2 : phi_count;
-  const double phi_weight = (mirrored ? 2.0 : 1.0) * 2.0 * kPi / phi_count;
-  const GaussLegendre sky_rule(mu_per_part), ground_rule(ground_mu_per_part > 0 ? ground_mu_per_part : mu_per_part);
-  out.clear();
-  const double mu_h = upper_hemisphere_only ? 0.0 : horizon_mu(r, bottom_radius);
-  // Each part's nodes are placed by mu = horizon +/- span u^2 with Gauss-Legendre in u, so they
-  // crowd towards the horizon, where the light changes fastest (the twilight arch, the bright
-  // band of long horizontal paths). On the 72 earth views against the Monte Carlo this took the
-  // orders of scattering from p95 4.6 % to 3.8 %, max 8.1 % to 6.5 %, at no cost; twice the
-  // directions without it gave the same.
-  auto add_part = [&](double lo, double hi, bool hits, double horizon) {
-    const GaussLegendre& rule = hits ? ground_rule : sky_rule;
-    const double span = hi - lo, sign = horizon == lo ? 1.0 : -1.0;
-    for (size_t i = 0; i < rule.nodes.size(); ++i) {
-      const double u = 0.5 * (1.0 + rule.nodes[i]);
-      const double mu = horizon + sign * span * u * u, w = rule.weights[i] * span * u;
-      const double sin_theta = std::sqrt(std::max(0.0, 1.0 - mu * mu));
-      for (int k = 0; k < phi_made; ++k) {
-        const double phi = (k + 0.5) * 2.0 * kPi / phi_count;
-        out.push_back({mu, sin_theta, std::cos(phi), std::sin(phi), w * phi_weight, hits});
-      }
-    }
-  };
-  if (!upper_hemisphere_only) add_part(-1.0, mu_h, true, mu_h);
-  add_part(upper_hemisphere_only ? 0.0 : mu_h, 1.0, false, upper_hemisphere_only ? 0.0 : mu_h);
-}
-
-double sun_nu(double mu, double sin_theta, double cos_phi, double mu_s) {
-  return clamp_cosine(mu * mu_s + sin_theta * std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s)) * cos_phi);
-}
-
-// The radius of radius index r_i of a 4D table.
-double table_r(const ScatteringDomain& domain, const ScatteringSizes& sizes, int r_i) {
-  return sizes.r == 1 ? domain.r_min : scattering_r_from_x(domain, double(r_i) / (sizes.r - 1));
-}
-
-// The (r, mu, hits_ground) of row y of a 4D table, and its radius.
-struct TableRow {
-  double r, mu, d;
-  bool hits_ground;
-  double scale;  // what the texels of the row store per unit light: 1 / ray_length_factor
-};
-TableRow table_row(const ScatteringDomain& domain, const ScatteringSizes& sizes, int y) {
-  const int r_i = y / sizes.mu, mu_i = y % sizes.mu;
-  TableRow row;
-  row.r = table_r(domain, sizes, r_i);
-  row.mu = scattering_mu_from_index(domain.bottom_radius, domain.top_radius, row.r, mu_i, sizes.mu, row.hits_ground);
-  row.d = distance_to_nearest_boundary(row.r, row.mu, domain.bottom_radius, domain.top_radius, row.hits_ground);
-  // Stored divided by ray_length_factor (ScatteringLut::lookup). On the ground row looking down
-  // and the top row looking up rays have length 0; their quotient is the limit of a ray a
-  // millionth of the shell long.
-  row.d = std::max(row.d, 1e-6 * (domain.top_radius - domain.bottom_radius));
-  row.scale = 1.0 / ray_length_factor(domain.bottom_radius, domain.top_radius, row.d);
-  return row;
-}
-double table_mu_s(const ScatteringDomain& domain, const ScatteringSizes& sizes, int mu_s_i) {
-  return scattering_mu_s_from_x(domain.bottom_radius, domain.top_radius, domain.mu_s_min, double(mu_s_i) / (sizes.mu_s - 1));
-}
-double table_nu(const ScatteringSizes& sizes, double mu, double mu_s, int nu_i) {
-  return scattering_nu_from_x(mu, mu_s, double(nu_i) / (sizes.nu - 1));
-}
-
-
-// Ground irradiance per unit solar irradiance as a function of mu_s, sampled at K points over [-1, 1].
-constexpr int kGroundMuS = 256;
-double ground_mu_s(int j) { return -1.0 + 2.0 * j / (kGroundMuS - 1); }
-Rgb ground_lookup(const std::vector<Rgb>& e, double mu_s) {
-  const double x = std::clamp((mu_s + 1.0) * 0.5 * (kGroundMuS - 1), 0.0, double(kGroundMuS - 1));
-  const int i0 = std::min(static_cast<int>(x), kGroundMuS - 2);
-  const double w = x - i0;
-  return e[i0] * (1.0 - w) + e[i0 + 1] * w;
-}
-
-// Irradiance on a horizontal surface at radius r from the radiance radiance(mu, nu) of the upper
-// hemisphere.
-template <class Radiance>
-Rgb hemisphere_irradiance(double mu_s, const std::vector<Direction>& dirs, Radiance&& radiance) {
-  Rgb e(0.0);
-  for (const Direction& d : dirs)
-    e += radiance(d.mu, sun_nu(d.mu, d.sin_theta, d.cos_phi, mu_s)) * (d.weight * d.mu);
-  return e;
-}
 
 // The Rayleigh-weighted mean of a light over directions, sum_k w_k L_k (1 + c_k^2) / sum_k w_k
 // (1 + c_k^2) with c_k = omega_k . v, from moments (see the orders of scattering' density).
@@ -197,53 +96,6 @@ MieAzimuthKernel::MieAzimuthKernel(const Component& mie, const std::vector<doubl
   }
 }
 
-double geometric_tail_factor(double last_sum, double before_sum) {
-  const double q = before_sum > 0.0 ? std::clamp(last_sum / before_sum, 0.0, 0.99) : 0.0;
-  return q / (1.0 - q);
-}
-
-namespace {
-// A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
-// Psi times its ratio in the sums over the orders computed (isotropic where they are 0).
-// Psi and the shape's five means from their kTransferQuantities RGB sums a texel (isotropic
-// where the sums are 0), into the texel's quantities q0.. (stride nq RGB quantities).
-void put_shaped(const std::vector<double>& psi, const std::vector<double>& sums, int nq, int q0, std::vector<float>& texels) {
-  const size_t count = psi.size() / 3;
-  for (size_t i = 0; i < count; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double* sum = &sums[i * kTransferQuantities * 3];
-      float* out = &texels[(i * nq + q0) * 3];
-      out[c] = static_cast<float>(psi[i * 3 + c]);
-      for (int q = 1; q < kTransferQuantities; ++q)
-        out[q * 3 + c] = static_cast<float>(psi[i * 3 + c] * (sum[c] > 0.0 ? sum[q * 3 + c] / sum[c] : kTransferIsotropicMeans[q]));
-    }
-}
-// A transfer table's texels: Psi (with any geometric tail) and the shape's five means, each
-// Psi times its ratio in the sums over the orders computed; with mie_peak (order 1's Mie
-// light's sums), the same six of that light after them.
-std::vector<float> shaped_texels(const std::vector<double>& psi, const std::vector<double>& shaped,
-                                 const std::vector<double>* mie_peak = nullptr) {
-  const int nq = mie_peak ? kTransferQuantitiesWithPeak : kTransferQuantities;
-  std::vector<float> texels(psi.size() * nq);
-  put_shaped(psi, shaped, nq, 0, texels);
-  if (mie_peak) {
-    std::vector<double> peak_mean(psi.size());
-    for (size_t i = 0; i < psi.size(); ++i) peak_mean[i] = std::min((*mie_peak)[(i / 3) * kTransferQuantities * 3 + i % 3], psi[i]);
-    put_shaped(peak_mean, *mie_peak, nq, kTransferQuantities, texels);
-  }
-  return texels;
-}
-
-// Adds light l (already times its direction's weight over 4 pi) that arrives from the direction
-// with components w_z (up) and w_h (towards the sun) to a texel's kTransferQuantities sums, in
-// SunAngleTable's order: Psi, then the five weighted means of LightShape's definition.
-void add_shaped_light(double* sums, const Rgb& l, double w_z, double w_h) {
-  double weight[kTransferQuantities];
-  transfer_weights(w_z, w_h, weight);
-  for (int q = 0; q < kTransferQuantities; ++q)
-    for (int c = 0; c < 3; ++c) sums[q * 3 + c] += std::max(l[c], 0.0) * weight[q];
-}
-}  // namespace
 
 double transfer_mu_s_min(const AtmosphereParams& params) {
   const double ratio = params.bottom_radius / params.top_radius;
@@ -669,23 +521,6 @@ ScatteringLut bake_scattering(const Atmosphere& atmosphere, const ScatteringDoma
   });
   return ScatteringLut(domain, sizes, std::move(quantities), std::move(texels));
 }
-
-namespace {
-
-// Ground irradiance (per unit solar irradiance) from the sky of one order held by `radiance`.
-template <class Radiance>
-std::vector<Rgb> ground_irradiance(double bottom_radius, Radiance&& radiance) {
-  std::vector<Direction> dirs;
-  sphere_directions(bottom_radius, bottom_radius, 16, 16, true, true, dirs);
-  std::vector<Rgb> e(kGroundMuS);
-  for (int j = 0; j < kGroundMuS; ++j) {
-    const double mu_s = ground_mu_s(j);
-    e[j] = hemisphere_irradiance(mu_s, dirs, [&](double mu, double nu) { return radiance(mu, mu_s, nu); });
-  }
-  return e;
-}
-
-}  // namespace
 
 ScatteringLut bake_orders_of_scattering(const Atmosphere& atmosphere, const ScatteringDomain& domain,
                                         const ScatteringSizes& sizes, int orders, const BakeOptions& options,
