@@ -4,7 +4,8 @@
 add_library(atmolut
   geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp parametrization.cpp
   optical_depth_lut.cpp scattering_lut.cpp half_float.cpp phase_kernels.cpp atmosphere.cpp evaluation.cpp lut_set.cpp
-  bake_grid.cpp transfer_sums.cpp bake_scattering.cpp bake_transfer.cpp scattering_bake.cpp bake_irradiance.cpp bake.cpp)
+  bake_grid.cpp transfer_sums.cpp bake_scattering.cpp bake_transfer.cpp orders_density.cpp bake_orders.cpp
+  bake_irradiance.cpp bake.cpp)
 add_library(atmolut::atmolut ALIAS atmolut)
 target_include_directories(atmolut PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
