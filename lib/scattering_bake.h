@@ -13,12 +13,9 @@ namespace atmolut::detail {
 
 // The lowest sun of a transfer table: twice as far below the horizon as the sun that sets for the
 // top of the atmosphere (earth: 15.7 degrees, mu_s -0.27; mars -0.41; a shell as thick as the
-// seed's: -1). Past that dip all of the shell is in the planet's shadow, and the light of the
-// orders falls by decades within it (earth, at twice the dip: 1e-8 of its daytime value at the
-// ground, 2e-6 at the top); below it the light falls on (SunAngleTable::lookup). Over [-1, 1]
-// the 32 texels fell 3.7 degrees apart in twilight, where the light falls by a decade a degree:
-// against a 128-texel table, sky radiance on 6,072 views p99 13 %, max 21 %; over [-0.27, 1],
-// p99 5.7 %, max 10 %.
+// seed's: -1). Past that dip all of the shell is in the planet's shadow and the light of the
+// orders falls by decades within it; below it the light falls on (SunAngleTable::lookup). The
+// texels then lie close where twilight needs them (docs/parametrizations.md section 7).
 double transfer_mu_s_min(const AtmosphereParams& params);
 
 // Hillaire 2020's multiple-scattering transfer Psi_ms(r, mu_s): the sphere mean of the light that
@@ -29,8 +26,8 @@ double transfer_mu_s_min(const AtmosphereParams& params);
 // with the ground's reflection of the last order's light) instead of Hillaire's L_2 / (1 - f_ms).
 // Order 1's light is summed on zenith nodes above and below the horizon (crowded towards it)
 // and azimuths, finer than the later orders' gather: the Mie peak times the light along each
-// direction is sharp. Against 24 + 24 zenith nodes x 48 azimuths the default's Psi measures p95
-// 0.54 % (earth) and 1.9 % (mars), where the gather's 8 + 8 x 6 gave 9.6 % and 30 %.
+// direction is sharp (TransferTable.OrderOneLightConvergedOnItsGrid bounds it against a finer
+// grid; docs/accuracy.md section 8.2).
 struct TransferGrid {
   int zenith_sky = 16, zenith_ground = 8, azimuths = 8;
 };
