@@ -29,6 +29,7 @@ add_library(atmolut_warnings INTERFACE)
 target_compile_options(atmolut_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${ATMOLUT_WARNINGS_AS_ERRORS}>:-Werror>)
 
+add_subdirectory(shaders)
 add_subdirectory(lib)
 if(ATMOLUT_BUILD_APPS)
   add_subdirectory(apps)
@@ -43,7 +44,7 @@ endif()
 
 # ---- install / export: find_package(atmolut CONFIG) gives atmolut::atmolut and atmolut::exr
 install(DIRECTORY include/atmolut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/shaders)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/shaders PATTERN CMakeLists.txt EXCLUDE)
 install(EXPORT atmolutTargets NAMESPACE atmolut:: FILE atmolutTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/atmolut)
 configure_package_config_file(cmake/atmolutConfig.cmake.in

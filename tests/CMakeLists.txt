@@ -9,7 +9,8 @@ add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_referen
 target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::reference atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp test_monte_carlo.cpp test_multiple.cpp)
+add_executable(atmolut_accuracy_tests test_lut.cpp test_methods.cpp test_scattering.cpp test_monte_carlo.cpp test_multiple.cpp
+  test_glsl.cpp)
 target_link_libraries(atmolut_accuracy_tests PRIVATE atmolut::atmolut atmolut::reference GTest::gtest_main atmolut_warnings)
 # Some accuracy tests check internal quadratures on synthetic tables.
 target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib)

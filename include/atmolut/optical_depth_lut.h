@@ -26,6 +26,9 @@ class OpticalDepthLut {
   double top_radius() const { return top_radius_; }
   const std::vector<ComponentId>& channels() const { return channels_; }
   const std::vector<float>& texels() const { return texels_; }
+  // What a lookup blends: the log of each texel, -inf where the column is 0, then 4 floats of
+  // padding (the shaders' texture holds the same, docs/shaders.md).
+  const std::vector<float>& log_texels() const { return log_texels_; }
 
   // Column densities from (r, mu) to the top: the four texels around (u, v) in GL's texel
   // convention (centres at (i + 0.5) / n, clamp to edge), blended bilinearly in log(column)

@@ -51,6 +51,9 @@ class ScatteringLut {
   const ScatteringSizes& sizes() const { return sizes_; }
   const std::vector<ScatteringQuantity>& quantities() const { return quantities_; }
   const std::vector<float>& texels() const { return texels_; }
+  // What a lookup blends: the log of each value, floored at 1e-12 of its channel's maximum, in
+  // texels()'s order, then 4 floats of padding (the shaders' textures hold the same).
+  const std::vector<float>& log_texels() const { return log_texels_; }
   int width() const { return sizes_.nu * sizes_.mu_s; }
   int height() const { return sizes_.r * sizes_.mu; }
   // Index of a quantity in the texel, or -1 when the table does not hold it.
@@ -194,6 +197,13 @@ class SunAngleTable {
   int quantities() const { return quantities_; }
   bool has_shape() const { return quantities_ >= kTransferQuantities; }
   bool has_mie_peak() const { return quantities_ == kTransferQuantitiesWithPeak; }
+  // What a lookup blends, blend_stride() floats per texel (4, 20 or 40; texel r_i * mu_s_texels
+  // + mu_s_i): the light's floored logs (3 and one unused), then with a shape its 15 moments
+  // (LightShape::v, and one unused), then with the Mie peak its part of Psi (3 and one unused)
+  // and its 15 moments (and one unused). The shaders' array texture holds the same, a layer per
+  // 4 floats.
+  const std::vector<float>& blend_texels() const { return blend_texels_; }
+  int blend_stride() const { return blend_stride_; }
 
   // Bilinear lookup (in log space) of the first quantity, clamped to the table's edges; but below
   // a multiple_transfer table's lowest sun the light falls on log-linearly at the slope of its
