@@ -58,7 +58,7 @@ struct AtmoSegment {
   bool in_air;
   float r, h;              // radius and altitude at the segment's start
   float mu, mu_s, nu;      // view and sun cosines there
-  float length;            // metres of air
+  float air_m;             // metres of air
   bool ray_hits_ground;
 };
 // A view from altitude h with cosines mu, mu_s, nu, cut at max_distance_m from the camera (< 0:
@@ -75,7 +75,7 @@ AtmoSegment atmo_segment(float altitude_m, float mu, float sin_mu, float mu_s, f
   seg.mu = atmo_clamp_cosine(mu);
   seg.mu_s = atmo_clamp_cosine(mu_s);
   seg.nu = atmo_clamp_cosine(nu);
-  seg.length = 0.0f;
+  seg.air_m = 0.0f;
   seg.ray_hits_ground = false;
   float start = 0.0f;
   if (seg.h > atmo.thickness) {
@@ -98,9 +98,9 @@ AtmoSegment atmo_segment(float altitude_m, float mu, float sin_mu, float mu_s, f
     seg.h = atmo.thickness;
   }
   seg.ray_hits_ground = atmo_ray_hits_ground(seg.r, seg.h, seg.mu);
-  seg.length = atmo_distance_to_boundary(seg.r, seg.h, seg.mu, seg.ray_hits_ground);
-  if (max_distance_m >= 0.0f && max_distance_m - start < seg.length) seg.length = max(max_distance_m - start, 0.0f);
-  seg.in_air = seg.length > 0.0f;
+  seg.air_m = atmo_distance_to_boundary(seg.r, seg.h, seg.mu, seg.ray_hits_ground);
+  if (max_distance_m >= 0.0f && max_distance_m - start < seg.air_m) seg.air_m = max(max_distance_m - start, 0.0f);
+  seg.in_air = seg.air_m > 0.0f;
   return seg;
 }
 
@@ -129,7 +129,7 @@ vec3 atmo_table_multiple(float r, float h, float mu, float mu_s, float nu, bool 
 // from the table); a segment cut short integrates everything along it, so it is never negative.
 vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) transmittance) {
   transmittance = vec3(1.0f);
-  if (!seg.in_air || !(seg.length > 0.0f)) return vec3(0.0f);
+  if (!seg.in_air || !(seg.air_m > 0.0f)) return vec3(0.0f);
   AtmoPoint p;
   p.r = seg.r;
   p.h = seg.h;
@@ -138,13 +138,13 @@ vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) tra
   float h = p.h;
   bool hits = seg.ray_hits_ground;
   float full = atmo_distance_to_boundary(r, h, seg.mu, hits);
-  float d = min(seg.length, full);
+  float d = min(seg.air_m, full);
   transmittance = d >= full && !hits ? atmo_transmittance_of(atmo_od_columns_to_top_at_distance(atmo_od_row(r, h), full))
                                      : atmo_transmittance_along(r, h, seg.mu, d, hits);
   if (atmo.scattering.present == 0) return vec3(0.0f);
   vec3 light = vec3(0.0f);
   bool multiple = include_multiple;
-  if (seg.length < full) {
+  if (seg.air_m < full) {
     AtmoIntegral sum = atmo_integrate_segment(r, h, seg.mu, seg.mu_s, seg.nu, d, hits,
                                               multiple && atmo.transfer.present != 0);
     light = sum.rayleigh * atmo_rayleigh_phase(seg.nu) + sum.mie * atmo_mie_phase(seg.nu) + sum.multiple;
