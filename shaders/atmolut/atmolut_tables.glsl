@@ -119,16 +119,36 @@ AtmoTableRay atmo_table_ray(AtmoTable4D t, float r, float h, float mu, bool ray_
   ray.factor = t.normalized != 0 ? atmo_ray_length_factor(ray.d) : 1.0f;
   return ray;
 }
+#ifdef ATMO_MANUAL_FILTER
+// The sampler's trilinear blend by hand from 8 texelFetch (GL's LINEAR rule, clamp to edge), in
+// full float weights: what a driver whose filter weights are coarse (8 bits on many GPUs) can use
+// instead, at 8 fetches for one (docs/shaders.md, section 7, for both costs and errors).
+vec4 atmo_texture_3d(sampler3D s, vec3 uvw) {
+  ivec3 size = textureSize(s, 0);
+  vec3 x = uvw * vec3(size) - vec3(0.5f);
+  vec3 f = floor(x);
+  vec3 w = x - f;
+  ivec3 i0 = clamp(ivec3(f), ivec3(0), size - ivec3(1));
+  ivec3 i1 = clamp(ivec3(f) + ivec3(1), ivec3(0), size - ivec3(1));
+  vec4 c00 = mix(texelFetch(s, ivec3(i0.x, i0.y, i0.z), 0), texelFetch(s, ivec3(i1.x, i0.y, i0.z), 0), w.x);
+  vec4 c10 = mix(texelFetch(s, ivec3(i0.x, i1.y, i0.z), 0), texelFetch(s, ivec3(i1.x, i1.y, i0.z), 0), w.x);
+  vec4 c01 = mix(texelFetch(s, ivec3(i0.x, i0.y, i1.z), 0), texelFetch(s, ivec3(i1.x, i0.y, i1.z), 0), w.x);
+  vec4 c11 = mix(texelFetch(s, ivec3(i0.x, i1.y, i1.z), 0), texelFetch(s, ivec3(i1.x, i1.y, i1.z), 0), w.x);
+  return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
+}
+#else
+vec4 atmo_texture_3d(sampler3D s, vec3 uvw) { return textureLod(s, uvw, 0.0f); }
+#endif
 // Texture k (0 to 2) of table `which` (0 scattering, 1 multiple) at uvw.
 vec4 atmo_fetch_4d(int which, int k, vec3 uvw) {
   if (which == 0) {
-    if (k == 0) return textureLod(atmo_scattering0, uvw, 0.0f);
-    if (k == 1) return textureLod(atmo_scattering1, uvw, 0.0f);
-    return textureLod(atmo_scattering2, uvw, 0.0f);
+    if (k == 0) return atmo_texture_3d(atmo_scattering0, uvw);
+    if (k == 1) return atmo_texture_3d(atmo_scattering1, uvw);
+    return atmo_texture_3d(atmo_scattering2, uvw);
   }
-  if (k == 0) return textureLod(atmo_multiple0, uvw, 0.0f);
-  if (k == 1) return textureLod(atmo_multiple1, uvw, 0.0f);
-  return textureLod(atmo_multiple2, uvw, 0.0f);
+  if (k == 0) return atmo_texture_3d(atmo_multiple0, uvw);
+  if (k == 1) return atmo_texture_3d(atmo_multiple1, uvw);
+  return atmo_texture_3d(atmo_multiple2, uvw);
 }
 // The weight of quantity q for a view at nu: its phase function for single scattering, 1 or the
 // Mie-by-Mie kernel for the orders.
