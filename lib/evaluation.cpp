@@ -49,11 +49,10 @@ bool near_shadow(double r, double mu, double mu_s, double nu, double d, double r
   // behind the terminator is inside: r mu_s + t nu, the sun's height times r_t, is linear in t,
   // so it is negative somewhere on the segment only if it is at an end. The cylinder test this
   // used to make as well could never decide.)
-  constexpr double kMuSTwilight = 0.15;
   double min_mu_s = std::min(mu_s, mu_s_at(r, mu_s, nu, d, r_end >= 0.0 ? r_end : radius_at(r, mu, d)));
   const double t_c = -r * mu;
   if (t_c > 0.0 && t_c < d) min_mu_s = std::min(min_mu_s, mu_s_at(r, mu_s, nu, t_c, radius_at(r, mu, t_c)));
-  return min_mu_s < kMuSTwilight;
+  return min_mu_s < kTwilightMuS;
 }
 
 SingleSource single_source(double r, double mu, double mu_s, double nu, double length, double full,

@@ -42,6 +42,8 @@ Rgb with_phase_functions(const AtmosphereParams& params, const PhaseFreeSingle& 
 PhaseFreeSingle phase_free_single_scattering(const Atmosphere& atmosphere, double r, double mu, double mu_s, double nu, double d,
                                              bool ray_hits_ground, bool share_at_kinks = false);
 
+// The twilight band's edge: ATMO_TWILIGHT_MU_S of the shaders (a test holds them equal).
+constexpr double kTwilightMuS = 0.15;
 // Whether the segment [0, d] of the ray passes within the twilight band: the sun's cosine below
 // 0.15 at its start, end or closest approach (every point behind the terminator is inside).
 // r_end: the radius at d where the caller knows it (a whole ray ends on the top or the ground;

@@ -12,6 +12,7 @@
 #include "atmolut/names.h"
 #include "atmolut/error.h"
 #include "exr_internal.h"
+#include "phase_kernels.h"
 
 namespace atmolut {
 
@@ -32,6 +33,12 @@ constexpr const char* kSunAngleParametrization =
 constexpr const char* kScatteringLayout =
     "x = nu_i * N_mu_s + mu_s_i (width nu * mu_s), y = r_i * N_mu + mu_i (height r * mu); scanline 0 = y 0";
 constexpr const char* kSunAngleLayout = "x = mu_s_i (width), y = r_i (height); scanline 0 = r texel 0";
+
+bool holds_multiple_mie(const LutSet& luts) {
+  for (const auto* t : {&luts.scattering(), &luts.multiple()})
+    if (*t && (*t)->quantity_index(ScatteringQuantity::multiple_mie) >= 0) return luts.params().mie.has_value();
+  return false;
+}
 
 json axes_json(const Axes& axes) {
   json j = json::object();
@@ -237,6 +244,21 @@ std::vector<std::pair<std::string, double>> scattering_domain_values(const Scatt
   return {{"r_min", d.r_min}, {"r_max", d.r_max}, {"mu_s_min", d.mu_s_min}};
 }
 
+// The kernel a set's manifest stores must be the one its parameters give (a shader reads it
+// from the manifest, the library from the parameters).
+void check_mie_mie_kernel(const Manifest& m, const LutSet& luts) {
+  const auto it = m.j.find("mie_mie_kernel");
+  if (!holds_multiple_mie(luts)) return;
+  if (it == m.j.end()) fail(m.path, "lists no \"mie_mie_kernel\", which its multiple_mie quantity needs");
+  const detail::MieMieKernel& k = detail::mie_mie_kernel_table(*luts.params().mie);
+  const json& samples = require_key(*it, "samples", m.path, "mie_mie_kernel");
+  if (!samples.is_array() || samples.size() != k.k.size())
+    fail(m.path, "mie_mie_kernel.samples: expected " + std::to_string(k.k.size()) + " numbers");
+  for (size_t i = 0; i < k.k.size(); ++i)
+    if (!samples[i].is_number() || std::abs(samples[i].get<double>() - k.k[i]) > 1e-9 * std::abs(k.k[i]))
+      fail(m.path, "mie_mie_kernel.samples[" + std::to_string(i) + "] is not the kernel of the parameters' Mie phase function");
+}
+
 LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
   const auto it = std::find_if(m.luts.begin(), m.luts.end(),
                                [](const ManifestLut& l) { return l.kind == kKindOpticalDepth; });
@@ -268,7 +290,9 @@ LutSet load_from_manifest(const fs::path& dir, const Manifest& m) {
     }
   }
   tables.record = record_from_manifest(m);
-  return LutSet(m.params, std::move(lut), std::move(tables));
+  LutSet luts(m.params, std::move(lut), std::move(tables));
+  check_mie_mie_kernel(m, luts);
+  return luts;
 }
 
 // ------------------------------------------------------------------------------ writing
@@ -426,7 +450,7 @@ std::string manifest_text(const LutSet& luts, const BakeReport& report, const Pr
     entries.push_back(entry);
   }
   const json modelled = modelled_json(luts, lut_sizes);
-  const json manifest = {
+  json manifest = {
       {"format_version", kFileFormatVersion},
       {"generator", "atmolut"},
       {"parameters", json::parse(canonical_json(params))},
@@ -439,6 +463,14 @@ std::string manifest_text(const LutSet& luts, const BakeReport& report, const Pr
         {"irradiance", record.irradiance_seconds}}},
       {"luts", entries},
   };
+  if (holds_multiple_mie(luts)) {
+    const detail::MieMieKernel& k = detail::mie_mie_kernel_table(*params.mie);
+    manifest["mie_mie_kernel"] = {
+        {"meaning", "K(nu), the integral over the sphere of P_mie(w . v) P_mie(w . s): the multiple_mie quantity's "
+                    "weight, per steradian"},
+        {"parametrization", "sample i at sin(theta / 2) = i / 1024, theta the scattering angle; linear between samples"},
+        {"samples", k.k}};
+  }
   return manifest.dump(2) + "\n";
 }
 

@@ -15,6 +15,7 @@
 #include <atmolut/atmolut.h>
 #include <atmolut/shader_data.h>
 
+#include "evaluation.h"
 #include "glsl/glsl_emulation.h"
 
 namespace atmolut {
@@ -203,6 +204,12 @@ std::vector<ViewAngles> glsl_views(const AtmosphereParams& p) {
     views.push_back({h, pi * (0.3 + 0.65 * u(rng)), max_sun * u(rng), pi * u(rng), p.thickness() * 4.0 * u(rng)});
   }
   return views;
+}
+
+// The constants both sides keep.
+TEST(Glsl, SharesTheLibrarysConstants) {
+  EXPECT_EQ(g::ATMO_TWILIGHT_MU_S, float(detail::kTwilightMuS));
+  EXPECT_EQ(g::ATMO_RAY_NODES, detail::kRayNodes);
 }
 
 class GlslAgainstLutSet : public ::testing::TestWithParam<GlslCase> {};
