@@ -2,7 +2,9 @@
 # Installs the Debian (bookworm) packages atmolut builds with, only those that are missing.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libglm-dev libopenexr-dev libopenimageio-dev
-          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev)
+          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+          # atmolut::gl and the GLSL checks: a headless GL context (EGL, Mesa's llvmpipe) and glslang
+          libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri glslang-tools)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
