@@ -8,6 +8,7 @@ option(ATMOLUT_BUILD_VIEWER "Build the atmolut-viewer GL sample" OFF)
 option(ATMOLUT_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(ATMOLUT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(ATMOLUT_WITH_EXR "Build atmolut::exr (OpenEXR file I/O)" ON)
+option(ATMOLUT_WITH_GL "Build atmolut::gl (the GLSL on headless OpenGL 4.1, where epoxy and EGL are found)" ON)
 option(ATMOLUT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -29,7 +30,12 @@ add_library(atmolut_warnings INTERFACE)
 target_compile_options(atmolut_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${ATMOLUT_WARNINGS_AS_ERRORS}>:-Werror>)
 
+add_subdirectory(shaders)
 add_subdirectory(lib)
+set(ATMOLUT_HAVE_GL OFF)  # gl/ turns it on when it builds atmolut::gl
+if(ATMOLUT_WITH_GL)
+  add_subdirectory(gl)
+endif()
 if(ATMOLUT_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -41,9 +47,9 @@ if(ATMOLUT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# ---- install / export: find_package(atmolut CONFIG) gives atmolut::atmolut and atmolut::exr
+# ---- install / export: find_package(atmolut CONFIG) gives atmolut::atmolut, atmolut::exr and atmolut::gl
 install(DIRECTORY include/atmolut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/shaders)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/shaders PATTERN CMakeLists.txt EXCLUDE)
 install(EXPORT atmolutTargets NAMESPACE atmolut:: FILE atmolutTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/atmolut)
 configure_package_config_file(cmake/atmolutConfig.cmake.in
