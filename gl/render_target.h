@@ -1,6 +1,7 @@
 #pragma once
 // Internal to atmolut::gl and its tests: a framebuffer of RGBA32F colour attachments that the
-// ray evaluator (and the tests' texel probes) draw into and read back as floats.
+// ray evaluator (and the tests' texel probes) draw into and read back as floats. Making one, or
+// a data texture, changes GL_TEXTURE_2D's binding on the active unit: do it before binding.
 #include <vector>
 
 namespace atmolut::gl::detail {

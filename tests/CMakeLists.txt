@@ -31,3 +31,28 @@ add_test(NAME package.find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties(package.find_package PROPERTIES LABELS package TIMEOUT 600)
+
+# atmolut::gl on a headless context (llvmpipe without a GPU), held to OpenGL 4.1 by Mesa's
+# overrides so that anything newer fails here as it would on a 4.1 driver.
+if(TARGET atmolut::gl)
+  add_executable(atmolut_gl_tests test_gl.cpp test_gl_evaluator.cpp)
+  target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/gl)  # render_target.h
+  target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl PkgConfig::EPOXY GTest::gtest_main atmolut_warnings)
+  # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.
+  gtest_add_tests(TARGET atmolut_gl_tests TEST_LIST atmolut_gl_test_names)
+  set_tests_properties(${atmolut_gl_test_names} PROPERTIES LABELS gl
+    ENVIRONMENT "MESA_GL_VERSION_OVERRIDE=4.1;MESA_GLSL_VERSION_OVERRIDE=410;EGL_PLATFORM=surfaceless")
+endif()
+
+# The shared GLSL compiles as one GLSL 4.10 fragment shader, in ATMOLUT_GLSL_FILES' order
+# (shaders/CMakeLists.txt). Skipped (not failed) while a listed file does not exist yet.
+find_program(GLSLANG_VALIDATOR glslangValidator)
+if(GLSLANG_VALIDATOR)
+  add_test(NAME glsl.compiles_as_410
+    COMMAND ${CMAKE_COMMAND} -DVALIDATOR=${GLSLANG_VALIDATOR} -DSHADER_DIR=${PROJECT_SOURCE_DIR}/shaders/atmolut
+            "-DFILES=${ATMOLUT_GLSL_FILES}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/glsl/atmolut_all.frag
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/glsl_check.cmake)
+  set_tests_properties(glsl.compiles_as_410 PROPERTIES LABELS glsl SKIP_REGULAR_EXPRESSION "atmolut-glsl-skip:")
+else()
+  message(STATUS "atmolut: glslangValidator not found: the GLSL compile test is not registered")
+endif()
