@@ -2,9 +2,9 @@
 # Optional: without epoxy or EGL the rest of atmolut builds and `query --method glsl` says so.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
-  pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)
+  pkg_check_modules(EPOXY QUIET IMPORTED_TARGET GLOBAL epoxy)
 endif()
-find_package(OpenGL QUIET COMPONENTS EGL)
+find_package(OpenGL QUIET COMPONENTS EGL GLOBAL)
 if(NOT EPOXY_FOUND OR NOT OpenGL_EGL_FOUND)
   message(STATUS "atmolut: epoxy or EGL not found (scripts/setup.sh installs them): atmolut::gl is not built")
   return()
