@@ -13,3 +13,17 @@ add_executable(atmolut_tool atmolut/main.cpp)
 set_target_properties(atmolut_tool PROPERTIES OUTPUT_NAME atmolut)
 target_link_libraries(atmolut_tool PRIVATE atmolut_cli CLI11::CLI11 atmolut_warnings)
 install(TARGETS atmolut_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# --method glsl: atmolut::gl and the core's shader_data() (lib/shader_data.cpp). query_glsl.cpp
+# compiles whenever atmolut::gl exists; query.cpp calls it (ATMOLUT_HAVE_GL) only once the core
+# has shader_data.cpp too, so that the tool links while that file is still being written.
+if(TARGET atmolut::gl)
+  target_sources(atmolut_cli PRIVATE atmolut/query_glsl.cpp)
+  target_link_libraries(atmolut_cli PRIVATE atmolut::gl)
+  get_target_property(atmolut_core_sources atmolut SOURCES)
+  if("shader_data.cpp" IN_LIST atmolut_core_sources)
+    target_compile_definitions(atmolut_cli PRIVATE ATMOLUT_HAVE_GL)
+  else()
+    message(STATUS "atmolut: lib/shader_data.cpp is not in the core yet: query --method glsl is not built")
+  endif()
+endif()

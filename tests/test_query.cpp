@@ -1,12 +1,14 @@
 // `atmolut query`: CSV in, CSV out, and a message naming the line for every malformed input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
 
 #include <atmolut/error.h>
 #include <atmolut/exr.h>
+#include <atmolut/geometry.h>
 
 #include "commands.h"
 #include "query.h"
@@ -105,6 +107,33 @@ TEST(Query, OptionErrors) {
   seed_multiple.multiple_scattering = true;
   expect_error("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n", {"--scattering multiple", "single scattering only"},
                seed_multiple);
+}
+
+// --method glsl hands atmo_view() the camera's own altitude and cosines: those of
+// clip_to_atmosphere() where the camera is in the air, the ground's below it, and in space the
+// cosines at the camera itself (the shader moves it to the entry).
+TEST(Query, CameraRayIsClipToAtmosphereAtTheCamera) {
+  EXPECT_EQ(cli::parse_method("glsl"), cli::Method::glsl);
+  const AtmosphereParams p = preset("earth");
+  const double deg = 3.14159265358979323846 / 180.0;
+  for (const double altitude : {0.0, 1234.5, 59000.0, -300.0}) {
+    for (const double view : {0.0, 45.0, 90.5, 179.0}) {
+      const double sun = 63.0, azimuth = 140.0, distance = view > 90.0 ? -1.0 : 2500.0;
+      const cli::CameraRay c = cli::camera_ray(p.bottom_radius, altitude, view * deg, sun * deg, azimuth * deg, distance);
+      const AirSegment seg = clip_to_atmosphere(
+          view_ray_from_angles(p.bottom_radius, altitude, view * deg, sun * deg, azimuth * deg, distance),
+          glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+      EXPECT_DOUBLE_EQ(c.altitude_m, std::max(altitude, 0.0));
+      EXPECT_DOUBLE_EQ(c.mu, seg.mu) << altitude << " " << view;
+      EXPECT_DOUBLE_EQ(c.mu_s, seg.mu_s) << altitude << " " << view;
+      EXPECT_DOUBLE_EQ(c.nu, seg.nu) << altitude << " " << view;
+      EXPECT_EQ(c.max_distance_m, distance);
+    }
+  }
+  const cli::CameraRay space = cli::camera_ray(p.bottom_radius, 1e7, 180.0 * deg, 0.0, 0.0, -1.0);
+  EXPECT_DOUBLE_EQ(space.altitude_m, 1e7);
+  EXPECT_DOUBLE_EQ(space.mu, -1.0);
+  EXPECT_DOUBLE_EQ(space.mu_s, 1.0);
 }
 
 namespace {

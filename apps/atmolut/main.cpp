@@ -65,19 +65,20 @@ int main(int argc, char** argv) {
   bake_cmd->add_option("--threads", bake_threads, "worker threads (0 = all cores)");
   bake_cmd->add_option("--check-rays", bake_check_rays, "rays of the error self-check (0 = none)");
 
-  std::string method = "reference", scattering = "single", samples, query_luts;
+  std::string method = "reference", scattering = "single", samples, query_luts, gl_format = "float32";
   int query_threads = 0;
   std::uint64_t query_seed = 1;
   auto* query_cmd = app.add_subcommand("query", "rays in (CSV on stdin), radiance and transmittance out");
   query_src.add_to(query_cmd);
   query_cmd->add_option("--luts", query_luts, "baked folder (else baked in memory)");
-  query_cmd->add_option("--method", method, "lut | raymarch | seed | reference")->required();
+  query_cmd->add_option("--method", method, "lut | raymarch | seed | reference | glsl")->required();
   query_cmd->add_option("--scattering", scattering, "single (default) | multiple");
   query_cmd->add_option("--samples", samples,
                         "N_in[,N_od] for raymarch and seed (default 30,20); for reference with --scattering "
                         "multiple, Monte Carlo paths per row (default 16384)");
   query_cmd->add_option("--seed", query_seed, "seed of the Monte Carlo paths (reference, multiple; default 1)");
   query_cmd->add_option("--threads", query_threads, "worker threads (0 = all cores)");
+  query_cmd->add_option("--gl-format", gl_format, "texture format for glsl: float32 (default) | float16");
 
   std::string info_path;
   auto* info_cmd = app.add_subcommand("info", "describe a baked folder or one of its files");
@@ -151,6 +152,9 @@ int main(int argc, char** argv) {
       }
       q.seed = query_seed;
       q.threads = query_threads;
+      if (gl_format != "float32" && gl_format != "float16")
+        throw Error("--gl-format: expected float32 or float16, got \"" + gl_format + "\"");
+      q.gl_format = gl_format == "float16" ? ShaderTextureFormat::float16 : ShaderTextureFormat::float32;
       cli::run_query(std::cin, std::cout, std::cerr, q);
     } else if (*info_cmd) {
       std::cout << describe_baked(info_path);

@@ -11,10 +11,17 @@
 #include <thread>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include <atmolut/error.h>
 #include <atmolut/exr.h>
+#include <atmolut/geometry.h>
 #include <atmolut/methods.h>
 #include <atmolut/monte_carlo.h>
+
+#ifdef ATMOLUT_HAVE_GL
+#include "query_glsl.h"
+#endif
 
 namespace atmolut::cli {
 
@@ -23,7 +30,25 @@ Method parse_method(const std::string& name) {
   if (name == "raymarch") return Method::raymarch;
   if (name == "seed") return Method::seed;
   if (name == "reference") return Method::reference;
-  throw Error("--method: unknown method \"" + name + "\" (lut, raymarch, seed, reference)");
+  if (name == "glsl") return Method::glsl;
+  throw Error("--method: unknown method \"" + name + "\" (lut, raymarch, seed, reference, glsl)");
+}
+
+CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith_rad, double sun_zenith_rad,
+                     double azimuth_rad, double max_distance_m) {
+  const ViewRay ray =
+      view_ray_from_angles(bottom_radius, altitude_m, view_zenith_rad, sun_zenith_rad, azimuth_rad, max_distance_m);
+  const glm::dvec3 dir = glm::normalize(ray.direction), sun = glm::normalize(ray.sun_direction);
+  glm::dvec3 p = ray.origin;
+  double r = glm::length(p);
+  stand_on_ground(p, r, bottom_radius);
+  CameraRay out;
+  out.altitude_m = r - bottom_radius;
+  out.mu = clamp_cosine(glm::dot(p, dir) / r);
+  out.mu_s = clamp_cosine(glm::dot(p, sun) / r);
+  out.nu = clamp_cosine(glm::dot(dir, sun));
+  out.max_distance_m = ray.max_distance;
+  return out;
 }
 
 void parse_samples(const std::string& text, QueryOptions& options) {
@@ -132,7 +157,12 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
 
   // ---- what the method needs
   std::unique_ptr<LutSet> luts;
-  if (options.method == Method::raymarch || options.method == Method::lut) {
+  const bool needs_luts = options.method == Method::lut || options.method == Method::glsl;
+#ifndef ATMOLUT_HAVE_GL
+  if (options.method == Method::glsl)
+    throw Error("--method glsl: this atmolut was built without GL (atmolut::gl: epoxy and EGL, and shader_data())");
+#endif
+  if (options.method == Method::raymarch || needs_luts) {
     if (options.luts_dir) {
       luts = std::make_unique<LutSet>(options.params_given ? load_lut_set(*options.luts_dir, options.params)
                                                            : load_lut_set(*options.luts_dir));
@@ -144,7 +174,7 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
       if (!options.multiple_scattering) p.scene.multiple_scattering = MultipleScattering::none;
       luts = std::make_unique<LutSet>(bake(p, BakeOptions{options.threads, {}}));
     }
-    if (options.method == Method::lut && options.multiple_scattering &&
+    if (needs_luts && options.multiple_scattering &&
         luts->record().multiple_scattering == MultipleScattering::none)
       throw Error("--scattering multiple: the LUTs in " + options.luts_dir.value_or("memory") +
                   " were baked with multiple_scattering \"none\"");
@@ -186,6 +216,7 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
         results[i] = luts->radiance_along(seg, options.multiple_scattering);
         if (seg.in_air && !luts->in_scattering_domain(seg.r, seg.mu_s)) clamped[i] = 1;
         break;
+      case Method::glsl: break;  // all rows at once on the GPU, below
     }
   };
   unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
@@ -196,6 +227,15 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
       for (size_t i = t; i < rows.size(); i += threads) evaluate(i);
     });
   for (auto& t : pool) t.join();
+#ifdef ATMOLUT_HAVE_GL
+  if (options.method == Method::glsl) {
+    std::vector<CameraRay> cameras;
+    for (const Row& row : rows)
+      cameras.push_back(camera_ray(params.bottom_radius, row.altitude_m, row.view_zenith_deg * deg,
+                                   row.sun_zenith_deg * deg, row.azimuth_deg * deg, row.distance_m));
+    results = evaluate_glsl(*luts, cameras, options.multiple_scattering, options.gl_format, err);
+  }
+#endif
 
   // ---- write
   std::ostringstream text;

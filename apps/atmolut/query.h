@@ -6,15 +6,16 @@
 #include <string>
 
 #include <atmolut/params.h>
+#include <atmolut/shader_data.h>
 
 namespace atmolut::cli {
 
-enum class Method { lut, raymarch, seed, reference };
+enum class Method { lut, raymarch, seed, reference, glsl };
 Method parse_method(const std::string& name);
 
 struct QueryOptions {
   AtmosphereParams params;
-  std::optional<std::string> luts_dir;  // baked folder, for lut and raymarch
+  std::optional<std::string> luts_dir;  // baked folder, for lut, glsl and raymarch
   bool params_given = false;            // --preset/--config given: check the folder against them
   Method method = Method::reference;
   bool multiple_scattering = false;
@@ -23,7 +24,18 @@ struct QueryOptions {
   std::uint64_t monte_carlo_paths = 16384;  // --samples N for --method reference --scattering multiple
   std::uint64_t seed = 1;                   // --seed: of those Monte Carlo paths
   int threads = 0;
+  ShaderTextureFormat gl_format = ShaderTextureFormat::float32;  // --gl-format, for glsl
 };
+
+// The ray of a --method glsl row as atmo_view() takes it: the camera's altitude, and the zenith
+// cosines and view . sun there, computed as clip_to_atmosphere() does (a camera below the ground
+// stands on it) but not moved to the atmosphere's entry: the shader does that itself.
+struct CameraRay {
+  double altitude_m = 0.0, mu = 1.0, mu_s = 1.0, nu = 1.0;
+  double max_distance_m = -1.0;  // from the camera; < 0: to the top or the ground
+};
+CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith_rad, double sun_zenith_rad,
+                     double azimuth_rad, double max_distance_m);
 
 // Parses "N_in" or "N_in,N_od" into the options; throws Error naming --samples.
 void parse_samples(const std::string& text, QueryOptions& options);
