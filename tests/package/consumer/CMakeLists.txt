@@ -3,3 +3,8 @@ project(atmolut_consumer LANGUAGES CXX)
 find_package(atmolut 0.1 CONFIG REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE atmolut::atmolut atmolut::reference atmolut::exr)
+if(TARGET atmolut::gl)
+  # Built, not run: linking it checks the exported dependencies; a context needs a driver.
+  add_executable(gl_consumer gl_main.cpp)
+  target_link_libraries(gl_consumer PRIVATE atmolut::gl)
+endif()
