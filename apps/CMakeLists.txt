@@ -13,3 +13,10 @@ add_executable(atmolut_tool atmolut/main.cpp)
 set_target_properties(atmolut_tool PROPERTIES OUTPUT_NAME atmolut)
 target_link_libraries(atmolut_tool PRIVATE atmolut_cli CLI11::CLI11 atmolut_warnings)
 install(TARGETS atmolut_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# --method glsl: atmolut::gl, built where epoxy and EGL are found.
+if(TARGET atmolut::gl)
+  target_sources(atmolut_cli PRIVATE atmolut/query_glsl.cpp)
+  target_link_libraries(atmolut_cli PRIVATE atmolut::gl)
+  target_compile_definitions(atmolut_cli PRIVATE ATMOLUT_HAVE_GL)
+endif()

@@ -1,0 +1,31 @@
+# Joins "#version 410 core", the shared GLSL files in order and a main that calls the functions
+# an engine calls into one fragment shader, and has glslangValidator compile it: as it is, and
+# with ATMO_MANUAL_FILTER (the hand-blended 4D lookups).
+set(library "")
+foreach(file IN LISTS FILES)
+  file(READ ${SHADER_DIR}/${file} text)
+  string(APPEND library "// ---- ${file}\n${text}\n")
+endforeach()
+set(main "out vec4 color;
+void main() {
+  vec3 up = vec3(0.0, 0.0, 1.0), view = vec3(0.6, 0.0, 0.8), sun = vec3(0.0, 0.6, 0.8), t, r;
+  vec3 sum = atmo_sky_radiance(1.0, up, view, sun, true, t) + atmo_radiance_to_point(1.0, up, view, 1e4, sun, false, t);
+  atmo_view(1.0, 0.5, 0.7, 0.3, -1.0, true, r, t);
+  sum += r + atmo_transmittance_to_top(10.0, 0.2) + atmo_transmittance_to_sun(10.0, 0.1) + atmo_sun_irradiance(0.0, 0.3)
+       + atmo_sky_irradiance(0.0, 0.3);
+  color = vec4(sum, 1.0);
+}
+")
+foreach(variant IN ITEMS plain manual_filter)
+  set(defines "")
+  if(variant STREQUAL "manual_filter")
+    set(defines "#define ATMO_MANUAL_FILTER\n")
+  endif()
+  set(out ${OUT_DIR}/atmolut_${variant}.frag)
+  file(WRITE ${out} "#version 410 core\n${defines}${library}${main}")
+  execute_process(COMMAND ${VALIDATOR} -S frag ${out} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "glslangValidator rejects ${out}:\n${stdout}${stderr}")
+  endif()
+  message("glslangValidator accepts ${out}")
+endforeach()
