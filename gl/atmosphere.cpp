@@ -60,7 +60,7 @@ void check_texture(const ShaderTexture& t) {
 // Creates, fills and configures one texture; returns its name.
 GLuint upload(const ShaderTexture& t, ShaderTextureFormat format) {
   const GLenum target = target_of(t.kind);
-  const bool half = format == ShaderTextureFormat::float16;
+  const bool half = format == ShaderTextureFormat::float16 && !t.always_float32;
   const GLint internal = t.channels == 4 ? (half ? GL_RGBA16F : GL_RGBA32F) : (half ? GL_R16F : GL_R32F);
   const GLenum layout = t.channels == 4 ? GL_RGBA : GL_RED;
   // A texture the shader never reads is one texel of zeros, of the same kind and channels.
@@ -116,11 +116,10 @@ void set_uniform(GLint location, const ShaderUniform& u) {
 GlAtmosphere::GlAtmosphere(const ShaderData& data, ShaderTextureFormat format)
     : uniforms_(data.uniforms), format_(format) {
   for (const ShaderTexture& t : data.textures) check_texture(t);
-  const size_t bytes_per_channel = format == ShaderTextureFormat::float16 ? 2 : 4;
   try {
     for (const ShaderTexture& t : data.textures) {
       textures_.push_back({t.name, upload(t, format), target_of(t.kind)});
-      if (t.present) bytes_ += t.texels.size() * bytes_per_channel;
+      if (t.present) bytes_ += t.texels.size() * (format == ShaderTextureFormat::float16 && !t.always_float32 ? 2 : 4);
     }
   } catch (...) {
     for (const Texture& t : textures_) glDeleteTextures(1, &t.id);

@@ -165,6 +165,7 @@ ShaderData shader_data(const LutSet& luts) {
   const size_t nc = od.channels().size();
   ShaderTexture odt;
   odt.name = "atmo_optical_depth";
+  odt.always_float32 = true;
   odt.width = od.mu_texels();
   odt.height = od.r_texels();
   check_axis(odt.name, "mu", odt.width, kMax2dTexels);
@@ -239,7 +240,7 @@ const ShaderUniform& ShaderData::uniform(const std::string& name) const {
 std::size_t ShaderData::texture_bytes(ShaderTextureFormat format) const {
   std::size_t bytes = 0;
   for (const ShaderTexture& t : textures)
-    if (t.present) bytes += t.texels.size() * (format == ShaderTextureFormat::float32 ? 4 : 2);
+    if (t.present) bytes += t.texels.size() * (format == ShaderTextureFormat::float32 || t.always_float32 ? 4 : 2);
   return bytes;
 }
 

@@ -36,9 +36,10 @@ set_tests_properties(package.find_package PROPERTIES LABELS package TIMEOUT 600)
 # atmolut::gl on a headless context (llvmpipe without a GPU), held to OpenGL 4.1 by Mesa's
 # overrides so that anything newer fails here as it would on a 4.1 driver.
 if(TARGET atmolut::gl)
-  add_executable(atmolut_gl_tests test_gl.cpp test_gl_evaluator.cpp)
+  add_executable(atmolut_gl_tests test_gl.cpp test_gl_evaluator.cpp test_gl_accuracy.cpp)
   target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/gl)  # render_target.h
-  target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl PkgConfig::EPOXY GTest::gtest_main atmolut_warnings)
+  target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
+    atmolut_warnings)
   # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.
   gtest_add_tests(TARGET atmolut_gl_tests TEST_LIST atmolut_gl_test_names)
   set_tests_properties(${atmolut_gl_test_names} PROPERTIES LABELS gl

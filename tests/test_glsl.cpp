@@ -16,6 +16,7 @@
 #include <atmolut/shader_data.h>
 
 #include "evaluation.h"
+#include "glsl_views.h"
 #include "glsl/glsl_emulation.h"
 
 namespace atmolut {
@@ -152,16 +153,11 @@ void bind(const ShaderData& data) {
 
 Rgb to_rgb(const g::vec3& v) { return Rgb(v.x, v.y, v.z); }
 
-// The GLSL's answer for a view: its cosines taken in double from the view's vectors.
+// The GLSL's answer for a view.
 RadianceTransmittance glsl_view(const AtmosphereParams& p, const ViewAngles& v, bool include_multiple) {
-  const ViewRay ray = v.ray(p);
-  const glm::dvec3 up = glm::normalize(ray.origin), dir = glm::normalize(ray.direction),
-                   sun = glm::normalize(ray.sun_direction);
-  const double mu = glm::dot(up, dir), sin_mu = glm::length(glm::cross(up, dir)), mu_s = glm::dot(up, sun),
-               nu = glm::dot(dir, sun);
-  const double sun_across = sin_mu > 0.0 ? glm::dot(glm::cross(dir, glm::cross(up, dir)), sun) / sin_mu : 0.0;
-  const g::AtmoSegment seg = g::atmo_segment(float(v.altitude_m), float(mu), float(sin_mu), float(mu_s), float(nu),
-                                             float(sun_across), float(v.distance_m));
+  const test::ShaderViewInputs in = test::shader_view_inputs(p, v);
+  const g::AtmoSegment seg = g::atmo_segment(float(in.altitude_m), float(in.mu), float(in.sin_mu), float(in.mu_s),
+                                             float(in.nu), float(in.sun_across), float(in.max_distance_m));
   g::vec3 t;
   const g::vec3 l = g::atmo_segment_radiance(seg, include_multiple, t);
   return {to_rgb(l), to_rgb(t)};
@@ -190,28 +186,6 @@ std::vector<GlslCase> glsl_cases() {
   return cases;
 }
 
-// 1000 views (random, the horizon band, twilight; cameras on the ground, in the air and in
-// space), 250 more from space, and 1000 segments cut short (aerial perspective).
-std::vector<ViewAngles> glsl_views(const AtmosphereParams& p) {
-  std::vector<ViewAngles> views = scattering_test_views(p, 1000, 17, p.scene.max_sun_zenith_deg);
-  std::mt19937_64 rng(29);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double pi = std::acos(-1.0), max_sun = p.scene.max_sun_zenith_deg * pi / 180.0;
-  for (int i = 0; i < 250; ++i)
-    views.push_back({p.thickness() * (1.0 + 100.0 * u(rng) * u(rng)), pi * u(rng), max_sun * u(rng), pi * u(rng), -1.0});
-  for (int i = 0; i < 1000; ++i) {
-    const double h = p.thickness() * 0.3 * u(rng) * u(rng);
-    views.push_back({h, pi * (0.3 + 0.65 * u(rng)), max_sun * u(rng), pi * u(rng), p.thickness() * 4.0 * u(rng)});
-  }
-  return views;
-}
-
-// The constants both sides keep.
-TEST(Glsl, SharesTheLibrarysConstants) {
-  EXPECT_EQ(g::ATMO_TWILIGHT_MU_S, float(detail::kTwilightMuS));
-  EXPECT_EQ(g::ATMO_RAY_NODES, detail::kRayNodes);
-}
-
 class GlslAgainstLutSet : public ::testing::TestWithParam<GlslCase> {};
 
 TEST_P(GlslAgainstLutSet, SameLightAsTheLibrary) {
@@ -219,7 +193,7 @@ TEST_P(GlslAgainstLutSet, SameLightAsTheLibrary) {
   const LutSet& luts = baked(c);
   const ShaderData data = shader_data(luts);
   bind(data);
-  const std::vector<ViewAngles> views = glsl_views(c.params);
+  const std::vector<ViewAngles> views = test::glsl_views(c.params);
   for (bool multiple : {false, true}) {
     std::vector<RadianceTransmittance> got, want;
     for (const ViewAngles& v : views) {

@@ -21,6 +21,9 @@ struct ShaderTexture {
   int width = 1, height = 1, depth = 1;
   int channels = 4;          // 4 (RGBA) or 1 (R)
   bool present = true;       // false: a 1 x 1 placeholder the shader never reads (bind it anyway)
+  // Kept float32 at ShaderTextureFormat::float16 too (the optical-depth table, as in the files):
+  // half a log column's spacing near ln 15 is 0.4 % of the column, 4 % of a transmittance of 1e-4.
+  bool always_float32 = false;
   // width * height * depth * channels floats, x fastest, then y, then z (layer), then channel
   // innermost: what glTexImage3D takes with GL_RGBA / GL_FLOAT.
   std::vector<float> texels;
@@ -36,8 +39,8 @@ struct ShaderUniform {
   std::vector<int> i;    // 1 to 4 values, when is_int
 };
 
-// Texture formats an uploader may choose: float32 is what the tests' error figures are for; the
-// float16 choice halves the bytes (docs/shaders.md, its error).
+// Texture formats an uploader may choose: float32 is what the tests' error figures are for;
+// float16 halves the in-scatter tables' bytes for an error of about 1 % (docs/shaders.md).
 enum class ShaderTextureFormat { float32, float16 };
 
 struct ShaderData {
