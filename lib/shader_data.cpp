@@ -165,17 +165,20 @@ ShaderData shader_data(const LutSet& luts) {
   const size_t nc = od.channels().size();
   ShaderTexture odt;
   odt.name = "atmo_optical_depth";
+  odt.kind = ShaderTextureKind::texture_2d_array;
+  odt.depth = 2;
   odt.always_float32 = true;
   odt.width = od.mu_texels();
   odt.height = od.r_texels();
   check_axis(odt.name, "mu", odt.width, kMax2dTexels);
   check_axis(odt.name, "r", odt.height, kMax2dTexels);
   const size_t texels = size_t(odt.width) * odt.height;
-  odt.texels.assign(texels * 4, 0.0f);
+  odt.texels.assign(texels * 4 * 2, 0.0f);
   for (size_t t = 0; t < texels; ++t)
     for (size_t k = 0; k < nc; ++k) {
       const float l = od.log_texels()[t * nc + k];
       odt.texels[t * 4 + k] = std::isinf(l) ? kLogZero : l;
+      odt.texels[(texels + t) * 4 + k] = od.texels()[t * nc + k];
     }
   data.textures.push_back(std::move(odt));
   u.i("od_mu", od.mu_texels());
@@ -221,6 +224,12 @@ ShaderData shader_data(const LutSet& luts) {
     kt.texels.assign(1, 0.0f);
   }
   u.i("has_mie_mie_kernel", kt.present ? 1 : 0);
+  const auto define = [&](const char* name, bool value) {
+    data.defines += std::string("#define ") + name + (value ? " true\n" : " false\n");
+  };
+  define("ATMO_HAS_MULTIPLE_TABLE", luts.multiple().has_value());
+  define("ATMO_HAS_TRANSFER", luts.multiple_transfer().has_value());
+  define("ATMO_HAS_MIE_MIE_KERNEL", kt.present);
   data.textures.push_back(std::move(kt));
   return data;
 }

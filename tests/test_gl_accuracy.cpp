@@ -26,8 +26,10 @@ void check_on_driver(const std::string& name, const AtmosphereParams& params, Sh
                      const Bounds& bounds) {
   test_context();
   const LutSet luts = bake(params);
-  const gl::GlAtmosphere atmosphere(shader_data(luts), format);
-  gl::GlRayEvaluator evaluator(atmosphere, shader_library_source());
+  // With the set's defines (the emulated GLSL of test_glsl tests the uniforms' branches).
+  const ShaderData data = shader_data(luts);
+  const gl::GlAtmosphere atmosphere(data, format);
+  gl::GlRayEvaluator evaluator(atmosphere, data.defines + shader_library_source());
   const std::vector<ViewAngles> views = test::glsl_views(params);
   std::vector<GlRay> rays(views.size());
   for (size_t k = 0; k < views.size(); ++k) {

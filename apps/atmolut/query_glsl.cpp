@@ -11,8 +11,9 @@ std::vector<RadianceTransmittance> evaluate_glsl(const LutSet& luts, const std::
                                                  std::ostream& err) {
   const gl::GlContext context;
   err << "atmolut query: glsl on " << context.renderer() << " (OpenGL " << context.version() << ")\n";
-  const gl::GlAtmosphere atmosphere(shader_data(luts), format);
-  gl::GlRayEvaluator evaluator(atmosphere, shader_library_source());
+  const ShaderData data = shader_data(luts);
+  const gl::GlAtmosphere atmosphere(data, format);
+  gl::GlRayEvaluator evaluator(atmosphere, data.defines + shader_library_source());
   std::vector<gl::GlRay> input(rays.size());
   for (size_t k = 0; k < rays.size(); ++k) {
     input[k].altitude_m = static_cast<float>(rays[k].altitude_m);

@@ -46,6 +46,10 @@ enum class ShaderTextureFormat { float32, float16 };
 struct ShaderData {
   std::vector<ShaderTexture> textures;
   std::vector<ShaderUniform> uniforms;
+  // "#define ATMO_HAS_... true|false" lines for what the set holds: put them before the shared
+  // GLSL to compile a program for this set alone (optional; without them the shaders test the
+  // uniforms).
+  std::string defines;
   // The texture with this sampler name (throws Error if absent).
   const ShaderTexture& texture(const std::string& name) const;
   const ShaderUniform& uniform(const std::string& name) const;

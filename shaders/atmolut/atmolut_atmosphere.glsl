@@ -113,17 +113,6 @@ bool atmo_near_shadow(float r, float h, float mu, float mu_s, float nu, float d,
   return lowest < ATMO_TWILIGHT_MU_S;
 }
 
-// The orders' light of the 4D tables alone (unit solar irradiance): the exact mode's table, or
-// the fast mode's quantities in the scattering table.
-vec3 atmo_table_multiple(float r, float h, float mu, float mu_s, float nu, bool ray_hits_ground, float full) {
-  if (atmo.multiple.present != 0) {
-    return atmo_table_light(atmo.multiple, 1, atmo_table_ray(atmo.multiple, r, h, mu, ray_hits_ground, full), mu_s, nu,
-                            false, true);
-  }
-  return atmo_table_light(atmo.scattering, 0, atmo_table_ray(atmo.scattering, r, h, mu, ray_hits_ground, full), mu_s, nu,
-                          false, true);
-}
-
 // Radiance and transmittance of a segment. A whole ray outside the twilight band is one lookup
 // of the 4D table(s); a ray in the band integrates its single scattering along it (the orders
 // from the table); a segment cut short integrates everything along it, so it is never negative.
@@ -142,20 +131,29 @@ vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) tra
   transmittance = d >= full && !hits ? atmo_transmittance_of(atmo_od_columns_to_top_at_distance(atmo_od_row(r, h), full))
                                      : atmo_transmittance_along(r, h, seg.mu, d, hits);
   if (atmo.scattering.present == 0) return vec3(0.0f);
+  // One call site per path, so that a SIMD software rasteriser, which runs both sides of a
+  // branch, runs each once: the direct integration where the segment is cut short (everything)
+  // or the whole ray is in the twilight band (single scattering); the 4D tables for a whole ray
+  // (single scattering outside the band, the orders always).
+  bool cut = seg.air_m < full;
+  bool twilight = !cut && atmo_near_shadow(r, h, seg.mu, seg.mu_s, seg.nu, full, hits ? atmo.bottom_radius : atmo.top_radius);
   vec3 light = vec3(0.0f);
-  bool multiple = include_multiple;
-  if (seg.air_m < full) {
+#ifdef ATMO_TABLE_ONLY
+  cut = false;
+  twilight = false;
+#else
+  if (cut || twilight) {
     AtmoIntegral sum = atmo_integrate_segment(r, h, seg.mu, seg.mu_s, seg.nu, d, hits,
-                                              multiple && atmo.transfer.present != 0);
+                                              cut && include_multiple && ATMO_HAS_TRANSFER);
     light = sum.rayleigh * atmo_rayleigh_phase(seg.nu) + sum.mie * atmo_mie_phase(seg.nu) + sum.multiple;
-  } else if (atmo_near_shadow(r, h, seg.mu, seg.mu_s, seg.nu, full, hits ? atmo.bottom_radius : atmo.top_radius)) {
-    AtmoIntegral sum = atmo_integrate_segment(r, h, seg.mu, seg.mu_s, seg.nu, d, hits, false);
-    light = sum.rayleigh * atmo_rayleigh_phase(seg.nu) + sum.mie * atmo_mie_phase(seg.nu);
-    if (multiple) light += atmo_table_multiple(r, h, seg.mu, seg.mu_s, seg.nu, hits, full);
-  } else {
-    light = atmo_table_light(atmo.scattering, 0, atmo_table_ray(atmo.scattering, r, h, seg.mu, hits, full), seg.mu_s,
-                             seg.nu, true, multiple);
-    if (multiple && atmo.multiple.present != 0) {
+  }
+#endif
+  if (!cut) {
+    // The exact mode's orders are in their own table; the fast mode's in the scattering table.
+    bool own_table = ATMO_HAS_MULTIPLE_TABLE;
+    light += atmo_table_light(atmo.scattering, 0, atmo_table_ray(atmo.scattering, r, h, seg.mu, hits, full), seg.mu_s,
+                              seg.nu, !twilight, include_multiple && !own_table);
+    if (include_multiple && own_table) {
       light += atmo_table_light(atmo.multiple, 1, atmo_table_ray(atmo.multiple, r, h, seg.mu, hits, full), seg.mu_s,
                                 seg.nu, false, true);
     }

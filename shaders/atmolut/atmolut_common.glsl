@@ -74,7 +74,21 @@ struct AtmosphereParameters {
 };
 
 uniform AtmosphereParameters atmo;
-uniform sampler2D atmo_optical_depth;
+
+// What the set holds, as the branches test it: by default the uniforms; an engine that knows its
+// set when it compiles may define these as true or false first (ShaderData::defines() gives
+// them), and the compiler drops the code of what the set lacks. (A SIMD software rasteriser runs
+// both sides of every branch, so dead code costs there.)
+#ifndef ATMO_HAS_MULTIPLE_TABLE
+#define ATMO_HAS_MULTIPLE_TABLE (atmo.multiple.present != 0)
+#endif
+#ifndef ATMO_HAS_TRANSFER
+#define ATMO_HAS_TRANSFER (atmo.transfer.present != 0)
+#endif
+#ifndef ATMO_HAS_MIE_MIE_KERNEL
+#define ATMO_HAS_MIE_MIE_KERNEL (atmo.has_mie_mie_kernel != 0)
+#endif
+uniform sampler2DArray atmo_optical_depth;  // layer 0: log columns, layer 1: columns
 uniform sampler3D atmo_scattering0;
 uniform sampler3D atmo_scattering1;
 uniform sampler3D atmo_scattering2;

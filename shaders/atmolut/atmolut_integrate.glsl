@@ -100,6 +100,32 @@ vec3 atmo_transfer_source(AtmoLight light, vec3 sigma_r, vec3 sigma_m, float v_z
   return j;
 }
 
+// Node i of a sub-piece [u0, u1] = mid_u -+ half_u of u = ln(1 + s / ell), s from t_low along dir:
+// where it lies, its weight, and what both integrands take there.
+struct AtmoNode {
+  float t, weight, mu_s;         // distance, weight (m), the sun's cosine there
+  AtmoPoint p, pc;               // the point, and clamped to the shell
+  vec4 view_columns;             // from the segment's start
+  float rho_r, rho_m;            // Rayleigh's and Mie's densities
+};
+AtmoNode atmo_node(vec4 start, float r, float h, float mu, float mu_s, float nu, bool ray_hits_ground, float t_low,
+                   float dir, float ell, float mid_u, float half_u, int i) {
+  float x;
+  float w;
+  atmo_gauss8(i, x, w);
+  float e = exp(mid_u + half_u * x);
+  AtmoNode n;
+  n.t = t_low + dir * ell * (e - 1.0f);
+  n.weight = w * half_u * ell * e;
+  n.p = atmo_point_at(r, h, mu, n.t);
+  n.pc = atmo_clamp_point(n.p);
+  n.mu_s = atmo_mu_s_at(r, mu_s, nu, n.t, n.p.r);
+  n.view_columns = atmo_od_columns_along(start, r, h, mu, n.t, ray_hits_ground);
+  n.rho_r = atmo.has_rayleigh != 0 ? atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, n.p.h) : 0.0f;
+  n.rho_m = atmo.has_mie != 0 ? atmo_density(atmo.mie_density_kind, atmo.mie_density, n.p.h) : 0.0f;
+  return n;
+}
+
 // One piece [t_a, t_b] of the ray (r, h, mu), monotone pieces graded from their lowest point.
 // lit: whether the piece is in sunlight (its single scattering counts).
 void atmo_integrate_piece(INOUT(AtmoIntegral) sum, vec4 start, float r, float h, float mu, float mu_s, float nu,
@@ -160,31 +186,25 @@ void atmo_integrate_piece(INOUT(AtmoIntegral) sum, vec4 start, float r, float h,
       float u1 = log(1.0f + cuts.t[c + 1] / ell);
       float half_u = 0.5f * (u1 - u0);
       float mid_u = 0.5f * (u1 + u0);
-      for (int i = 0; i < ATMO_RAY_NODES; ++i) {
-        float x;
-        float w;
-        atmo_gauss8(i, x, w);
-        float u = mid_u + half_u * x;
-        float e = exp(u);
-        float t = t_low + dir * ell * (e - 1.0f);
-        float weight = w * half_u * ell * e;
-        AtmoPoint p = atmo_point_at(r, h, mu, t);
-        AtmoPoint pc = atmo_clamp_point(p);
-        float mu_s_t = atmo_mu_s_at(r, mu_s, nu, t, p.r);
-        vec4 view_columns = atmo_od_columns_along(start, r, h, mu, t, ray_hits_ground);
-        float rho_r = atmo.has_rayleigh != 0 ? atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, p.h) : 0.0f;
-        float rho_m = atmo.has_mie != 0 ? atmo_density(atmo.mie_density_kind, atmo.mie_density, p.h) : 0.0f;
-        if (lit && !atmo_ray_hits_ground(pc.r, pc.h, mu_s_t)) {
-          vec4 path = atmo_od_columns_to_top(pc.r, pc.h, mu_s_t) + view_columns;
-          vec3 tw = atmo_transmittance_of(path) * weight;
-          sum.rayleigh += tw * rho_r;
-          sum.mie += tw * rho_m;
+      // Single scattering and the orders' light in loops of their own: a SIMD software
+      // rasteriser runs a loop that no lane enters once, not once per node.
+      if (!with_multiple) {
+        for (int i = 0; i < ATMO_RAY_NODES; ++i) {
+          AtmoNode n = atmo_node(start, r, h, mu, mu_s, nu, ray_hits_ground, t_low, dir, ell, mid_u, half_u, i);
+          if (lit && !atmo_ray_hits_ground(n.pc.r, n.pc.h, n.mu_s)) {
+            vec4 path = atmo_od_columns_to_top(n.pc.r, n.pc.h, n.mu_s) + n.view_columns;
+            vec3 tw = atmo_transmittance_of(path) * n.weight;
+            sum.rayleigh += tw * n.rho_r;
+            sum.mie += tw * n.rho_m;
+          }
         }
-        if (with_multiple) {
-          AtmoLight light = atmo_sun_angle_lookup(atmo.transfer, atmo_transfer, atmo_rho(pc.h), mu_s_t, true);
-          vec3 j = atmo_transfer_source(light, atmo.rayleigh_scattering * rho_r, atmo.mie_scattering * rho_m,
-                                        atmo_mu_at(r, mu, t, p.r), mu_s_t, nu);
-          sum.multiple += j * atmo_transmittance_of(view_columns) * weight;
+      } else {
+        for (int i = 0; i < ATMO_RAY_NODES; ++i) {
+          AtmoNode n = atmo_node(start, r, h, mu, mu_s, nu, ray_hits_ground, t_low, dir, ell, mid_u, half_u, i);
+          AtmoLight light = atmo_sun_angle_lookup(atmo.transfer, atmo_transfer, atmo_rho(n.pc.h), n.mu_s, true);
+          vec3 j = atmo_transfer_source(light, atmo.rayleigh_scattering * n.rho_r, atmo.mie_scattering * n.rho_m,
+                                        atmo_mu_at(r, mu, n.t, n.p.r), n.mu_s, nu);
+          sum.multiple += j * atmo_transmittance_of(n.view_columns) * n.weight;
         }
       }
     }
@@ -211,21 +231,23 @@ AtmoIntegral atmo_integrate_segment(float r, float h, float mu, float mu_s, floa
   float c = atmo_rho2(h) - r * r * mu_s * mu_s;
   atmo_insert_roots(cuts, (1.0f - nu) * (1.0f + nu), r * (mu - mu_s * nu), c, 0.0f, d, 0.0f, 1.0f);
   vec4 start = atmo_od_ray_start(r, h, mu, ray_hits_ground);
-  for (int k = 0; k < 3; ++k) {
-    if (k + 1 < cuts.n) {
-      float a = cuts.t[k];
-      float b = cuts.t[k + 1];
-      if (b > a) {
-        float tm = 0.5f * (a + b);
-        AtmoPoint pm = atmo_point_at(r, h, mu, tm);
-        AtmoPoint pmc = atmo_clamp_point(pm);
-        bool lit = !atmo_ray_hits_ground(pmc.r, pmc.h, atmo_mu_s_at(r, mu_s, nu, tm, pm.r));
-        if (lit) atmo_integrate_piece(sum, start, r, h, mu, mu_s, nu, ray_hits_ground, a, b, true, false);
+  // Pieces 0 to 2: the lit ones between the cuts, single scattering; piece 3: the orders' light,
+  // smooth across the shadow's edge, over the whole segment. One call site (see
+  // atmo_segment_radiance).
+  for (int k = 0; k < 4; ++k) {
+    bool multiple_piece = k == 3;
+    if (multiple_piece ? with_multiple : k + 1 < cuts.n) {
+      float a = multiple_piece ? 0.0f : cuts.t[k];
+      float b = multiple_piece ? d : cuts.t[min(k + 1, 19)];
+      float tm = 0.5f * (a + b);
+      AtmoPoint pm = atmo_point_at(r, h, mu, tm);
+      AtmoPoint pmc = atmo_clamp_point(pm);
+      bool lit = !multiple_piece && !atmo_ray_hits_ground(pmc.r, pmc.h, atmo_mu_s_at(r, mu_s, nu, tm, pm.r));
+      if (b > a && (lit || multiple_piece)) {
+        atmo_integrate_piece(sum, start, r, h, mu, mu_s, nu, ray_hits_ground, a, b, lit, multiple_piece);
       }
     }
   }
-  // The orders' light is smooth across the shadow's edge: one piece.
-  if (with_multiple) atmo_integrate_piece(sum, start, r, h, mu, mu_s, nu, ray_hits_ground, 0.0f, d, false, true);
   if (atmo.has_rayleigh != 0) sum.rayleigh *= atmo.rayleigh_scattering;
   if (atmo.has_mie != 0) sum.mie *= atmo.mie_scattering;
   return sum;

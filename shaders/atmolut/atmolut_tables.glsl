@@ -16,7 +16,7 @@ float atmo_phase(int kind, float g, float nu) {
 float atmo_mie_phase(float nu) { return atmo_phase(atmo.mie_phase_kind, atmo.mie_g, nu); }
 // K(nu) = int P_mie(w . v) P_mie(w . s) dw, tabulated at 1025 points in sin(theta / 2).
 float atmo_mie_by_mie(float nu) {
-  if (atmo.has_mie_mie_kernel == 0) return 0.0f;
+  if (!ATMO_HAS_MIE_MIE_KERNEL) return 0.0f;
   float x = clamp(sqrt(max(0.0f, 0.5f * (1.0f - nu))), 0.0f, 1.0f) * 1024.0f;
   return textureLod(atmo_mie_mie_kernel, vec2((x + 0.5f) / 1025.0f, 0.5f), 0.0f).x;
 }
@@ -37,29 +37,21 @@ AtmoOdRow atmo_od_row(float r, float h) {
   row.v = atmo_od_v(row.rho);
   return row;
 }
-// Columns at a texel-index position along mu: the sampler's bilinear blend of the logs, except
-// where a corner's column is 0 (its log ATMO_LOG_ZERO): that channel is blended linearly.
+// Columns at a texel-index position along mu: the sampler's bilinear blend of the logs (layer
+// 0), except in a channel where a corner's column is 0 (its log ATMO_LOG_ZERO, which pulls the
+// blend below -1e20): there the blend of the columns themselves (layer 1), as the library does.
+// Two fetches and a select: a branch to four texelFetch instead costs its fetches on a SIMD
+// software rasteriser, which runs both sides.
 vec4 atmo_od_columns_at(AtmoOdRow row, float position) {
-  vec4 logs = textureLod(atmo_optical_depth, vec2((position + 0.5f) / float(atmo.od_mu), row.v), 0.0f);
-  if (min(min(logs.x, logs.y), min(logs.z, logs.w)) > -1.0e20f) return exp(logs);
-  int x0 = min(int(position), atmo.od_mu - 2);
-  float fx = position - float(x0);
-  float y = row.v * float(atmo.od_r) - 0.5f;
-  float fy0 = floor(y);
-  float fy = y - fy0;
-  int y0 = clamp(int(fy0), 0, atmo.od_r - 1);
-  int y1 = min(y0 + 1, atmo.od_r - 1);
-  vec4 a = texelFetch(atmo_optical_depth, ivec2(x0, y0), 0);
-  vec4 b = texelFetch(atmo_optical_depth, ivec2(x0 + 1, y0), 0);
-  vec4 c = texelFetch(atmo_optical_depth, ivec2(x0, y1), 0);
-  vec4 d = texelFetch(atmo_optical_depth, ivec2(x0 + 1, y1), 0);
-  vec4 log_blend = exp(mix(mix(a, b, fx), mix(c, d, fx), fy));
-  vec4 linear = mix(mix(exp(a), exp(b), fx), mix(exp(c), exp(d), fx), fy);
-  vec4 lowest = min(min(a, b), min(c, d));
-  vec4 columns = log_blend;
-  for (int k = 0; k < 4; ++k) {
-    if (lowest[k] < -1.0e20f) columns[k] = linear[k];
-  }
+  vec2 uv = vec2((position + 0.5f) / float(atmo.od_mu), row.v);
+  vec4 logs = textureLod(atmo_optical_depth, vec3(uv.x, uv.y, 0.0f), 0.0f);
+  vec4 linear = textureLod(atmo_optical_depth, vec3(uv.x, uv.y, 1.0f), 0.0f);
+  vec4 log_blend = exp(logs);
+  vec4 columns;
+  columns.x = logs.x < -1.0e20f ? linear.x : log_blend.x;
+  columns.y = logs.y < -1.0e20f ? linear.y : log_blend.y;
+  columns.z = logs.z < -1.0e20f ? linear.z : log_blend.z;
+  columns.w = logs.w < -1.0e20f ? linear.w : log_blend.w;
   return columns;
 }
 vec4 atmo_od_columns_to_top_at_distance(AtmoOdRow row, float d) {

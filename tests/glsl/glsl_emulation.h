@@ -40,6 +40,9 @@ struct sampler3D : Texture {};
 struct sampler2DArray : Texture {};
 
 namespace emulation {
+// Texture reads since the last reset (textureLod and texelFetch each count 1): the cost model's
+// fetches per pixel.
+inline long fetches = 0;
 // The lower texel and the weight of the upper along an axis of n texels at coordinate u.
 inline void linear_axis(float u, int n, int& i0, float& w) {
   const float x = u * float(n) - 0.5f;
@@ -49,8 +52,12 @@ inline void linear_axis(float u, int n, int& i0, float& w) {
 }
 }  // namespace emulation
 
-inline vec4 texelFetch(const sampler2D& s, ivec2 p, int) { return s.at(p.x, p.y, 0); }
+inline vec4 texelFetch(const sampler2D& s, ivec2 p, int) {
+  ++emulation::fetches;
+  return s.at(p.x, p.y, 0);
+}
 inline vec4 textureLod(const sampler2D& s, vec2 uv, float) {
+  ++emulation::fetches;
   int x0, y0;
   float a, b;
   emulation::linear_axis(uv.x, s.width, x0, a);
@@ -59,6 +66,7 @@ inline vec4 textureLod(const sampler2D& s, vec2 uv, float) {
          (1.0f - a) * b * s.at(x0, y0 + 1, 0) + a * b * s.at(x0 + 1, y0 + 1, 0);
 }
 inline vec4 textureLod(const sampler3D& s, vec3 uvw, float) {
+  ++emulation::fetches;
   int x0, y0, z0;
   float a, b, c;
   emulation::linear_axis(uvw.x, s.width, x0, a);
@@ -73,6 +81,7 @@ inline vec4 textureLod(const sampler3D& s, vec3 uvw, float) {
   return sum;
 }
 inline vec4 textureLod(const sampler2DArray& s, vec3 uvl, float) {
+  ++emulation::fetches;
   int x0, y0;
   float a, b;
   emulation::linear_axis(uvl.x, s.width, x0, a);

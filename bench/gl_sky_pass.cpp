@@ -1,0 +1,229 @@
+// atmolut_gl_bench: the cost per pixel of the shared GLSL. A full-screen sky pass on the GL
+// driver (llvmpipe without a GPU) per view, against the seed paper's nested loops written as a
+// shader, in one run: ms per frame (median of the frames, glFinish between), and texture reads
+// per pixel counted on the same views by the GLSL compiled as C++.
+//
+//   atmolut_gl_bench [--size WxH] [--frames N] [--seed-frames N]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include <atmolut/atmolut.h>
+#include <atmolut/gl.h>
+#include <atmolut/shader_data.h>
+
+#include "glsl/glsl_bind.h"
+#include "render_target.h"
+
+namespace {
+
+using namespace atmolut;
+
+// The seed paper's Algorithms 1 and 2 as a shader: 30 midpoint samples along the view, each
+// with 20 midpoint samples of the optical depth to the sun and 20 back to the camera (Rayleigh
+// and Mie; channel 0 and 1 of the optical-depth table are theirs).
+const char* kSeedSource = R"(
+vec3 seed_sky(AtmoSegment seg) {
+  if (!seg.in_air) return vec3(0.0);
+  float dt = seg.air_m / 30.0;
+  float pr = atmo_rayleigh_phase(seg.nu);
+  float pm = atmo_mie_phase(seg.nu);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < 30; ++i) {
+    float t = (float(i) + 0.5) * dt;
+    AtmoPoint p = atmo_clamp_point(atmo_point_at(seg.r, seg.h, seg.mu, t));
+    float mu_s_t = atmo_mu_s_at(seg.r, seg.mu_s, seg.nu, t, p.r);
+    if (atmo_ray_hits_ground(p.r, p.h, mu_s_t)) continue;
+    float d_sun = atmo_distance_to_top(p.r, p.h, mu_s_t);
+    vec2 column = vec2(0.0);
+    for (int j = 0; j < 20; ++j) {
+      AtmoPoint q = atmo_point_at(p.r, p.h, mu_s_t, (float(j) + 0.5) * d_sun / 20.0);
+      column += vec2(atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, q.h),
+                     atmo_density(atmo.mie_density_kind, atmo.mie_density, q.h)) * (d_sun / 20.0);
+      AtmoPoint c = atmo_point_at(seg.r, seg.h, seg.mu, (float(j) + 0.5) * t / 20.0);
+      column += vec2(atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, c.h),
+                     atmo_density(atmo.mie_density_kind, atmo.mie_density, c.h)) * (t / 20.0);
+    }
+    vec3 tau = atmo.channel_extinction[0] * column.x + atmo.channel_extinction[1] * column.y;
+    float dr = atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, p.h);
+    float dm = atmo_density(atmo.mie_density_kind, atmo.mie_density, p.h);
+    sum += (atmo.rayleigh_scattering * (dr * pr) + atmo.mie_scattering * (dm * pm)) * exp(-tau);
+  }
+  return sum * dt * atmo.solar_irradiance;
+}
+)";
+
+// Per pixel: the view through a pinhole camera (forward, right, up_cam; tan of the half angles),
+// the local zenith +z, then the pass's function.
+std::string pass_main(const std::string& call) {
+  return R"(
+uniform float bench_altitude_m;
+uniform vec3 bench_forward, bench_right, bench_up, bench_sun;
+uniform vec2 bench_tan_half, bench_size;
+uniform float bench_distance_m;
+out vec4 bench_color;
+void main() {
+  vec2 ndc = gl_FragCoord.xy / bench_size * 2.0 - vec2(1.0);
+  vec3 view = normalize(bench_forward + ndc.x * bench_tan_half.x * bench_right + ndc.y * bench_tan_half.y * bench_up);
+  vec3 zenith = vec3(0.0, 0.0, 1.0);
+  vec3 transmittance;
+  vec3 radiance = )" + call + R"(;
+  bench_color = vec4(radiance, transmittance.x);
+}
+)";
+}
+
+struct Pass {
+  const char* name;
+  const char* what;
+  std::string defines, call;
+  double sun_zenith_deg, distance_m;
+  bool seed;
+};
+
+std::vector<Pass> passes() {
+  const std::string sky = "atmo_sky_radiance(bench_altitude_m, zenith, view, bench_sun, true, transmittance)";
+  const std::string aerial =
+      "atmo_radiance_to_point(bench_altitude_m, zenith, view, bench_distance_m, bench_sun, true, transmittance)";
+  const std::string seed =
+      "seed_sky(atmo_segment_from_vectors(bench_altitude_m, zenith, view, bench_sun, -1.0)); transmittance = vec3(1.0)";
+  return {
+      {"lut", "LUTs, sampler-blended logs", "", sky, 45.0, -1.0, false},
+      {"lut-defines", "LUTs, the set's ATMO_HAS_ defines", "defines", sky, 45.0, -1.0, false},
+      {"lut-table-only", "LUTs, the set's defines and ATMO_TABLE_ONLY (no direct integration)",
+       "defines#define ATMO_TABLE_ONLY\n", sky, 45.0, -1.0, false},
+      {"lut-manual", "LUTs, 4D blend by hand (ATMO_MANUAL_FILTER)", "#define ATMO_MANUAL_FILTER\n", sky, 45.0, -1.0, false},
+      {"seed", "seed paper's nested loops, 30 x 20", "", seed, 45.0, -1.0, true},
+      {"lut-twilight", "LUTs, sun 96 deg (twilight band: direct single)", "", sky, 96.0, -1.0, false},
+      {"lut-aerial", "LUTs, every pixel a 20 km segment (aerial perspective)", "", aerial, 45.0, 20000.0, false},
+  };
+}
+
+struct Camera {
+  glm::dvec3 forward, right, up, sun;
+  double tan_x, tan_y;
+};
+Camera camera(int width, int height, double sun_zenith_deg) {
+  const double pi = std::acos(-1.0), fov_y = 60.0 * pi / 180.0, sz = sun_zenith_deg * pi / 180.0;
+  Camera c;
+  c.forward = {1.0, 0.0, 0.0};  // at the horizon: the lower half of the frame sees the ground
+  c.right = {0.0, -1.0, 0.0};
+  c.up = {0.0, 0.0, 1.0};
+  const double sun_azimuth = 30.0 * pi / 180.0;  // from the view's azimuth
+  c.sun = {std::sin(sz) * std::cos(sun_azimuth), std::sin(sz) * std::sin(sun_azimuth), std::cos(sz)};
+  c.tan_y = std::tan(0.5 * fov_y);
+  c.tan_x = c.tan_y * width / height;
+  return c;
+}
+
+void set_uniforms(unsigned program, const Camera& c, int width, int height, double altitude_m, double distance_m) {
+  const auto v3 = [&](const char* n, const glm::dvec3& v) {
+    glUniform3f(glGetUniformLocation(program, n), float(v.x), float(v.y), float(v.z));
+  };
+  glUniform1f(glGetUniformLocation(program, "bench_altitude_m"), float(altitude_m));
+  v3("bench_forward", c.forward);
+  v3("bench_right", c.right);
+  v3("bench_up", c.up);
+  v3("bench_sun", c.sun);
+  glUniform2f(glGetUniformLocation(program, "bench_tan_half"), float(c.tan_x), float(c.tan_y));
+  glUniform2f(glGetUniformLocation(program, "bench_size"), float(width), float(height));
+  glUniform1f(glGetUniformLocation(program, "bench_distance_m"), float(distance_m));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Texture reads per pixel of a pass on a grid of its views, by the GLSL compiled as C++.
+double fetches_per_pixel(const Pass& pass, int width, int height, double altitude_m) {
+  namespace g = atmolut::glsl;
+  const Camera c = camera(width, height, pass.sun_zenith_deg);
+  const g::vec3 zenith(0.0f, 0.0f, 1.0f), sun(c.sun);
+  long pixels = 0;
+  g::emulation::fetches = 0;
+  for (int y = 0; y < height; y += height / 36)
+    for (int x = 0; x < width; x += width / 64) {
+      const double nx = (x + 0.5) / width * 2.0 - 1.0, ny = (y + 0.5) / height * 2.0 - 1.0;
+      const g::vec3 view(glm::normalize(c.forward + nx * c.tan_x * c.right + ny * c.tan_y * c.up));
+      g::vec3 t;
+      if (pass.distance_m >= 0.0)
+        g::atmo_radiance_to_point(float(altitude_m), zenith, view, float(pass.distance_m), sun, true, t);
+      else
+        g::atmo_sky_radiance(float(altitude_m), zenith, view, sun, true, t);
+      ++pixels;
+    }
+  return double(g::emulation::fetches) / double(pixels);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int width = 1280, height = 720, frames = 20, seed_frames = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--size") && std::sscanf(argv[i + 1], "%dx%d", &width, &height) == 2) continue;
+    if (!std::strcmp(argv[i], "--frames") && (frames = std::atoi(argv[i + 1])) > 0) continue;
+    if (!std::strcmp(argv[i], "--seed-frames") && (seed_frames = std::atoi(argv[i + 1])) > 0) continue;
+    std::fprintf(stderr, "usage: atmolut_gl_bench [--size WxH] [--frames N] [--seed-frames N]\n");
+    return 2;
+  }
+  try {
+    const double altitude_m = 1.0;
+    const gl::GlContext context;
+    const LutSet luts = bake(preset("earth"));
+    const ShaderData data = shader_data(luts);
+    const std::string bound = atmolut::glsl::bind(data);
+    if (!bound.empty()) throw Error("the C++ GLSL: " + bound);
+    const gl::GlAtmosphere atmosphere(data);
+    gl::detail::FloatTarget target(width, height, 1);
+    unsigned vao = 0;
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    std::printf("atmolut_gl_bench: earth (fast), camera %.0f m up looking at the horizon (60 deg vertical), %dx%d, on %s "
+                "(OpenGL %s); texture bytes %zu\n\n",
+                altitude_m, width, height, context.renderer().c_str(), context.version().c_str(),
+                atmosphere.texture_bytes());
+    std::printf("| pass | what | sun zenith | ms / frame (median) | min | frames | texture reads / pixel |\n"
+                "|---|---|---|---|---|---|---|\n");
+    double lut_ms = 0.0, seed_ms = 0.0;
+    for (const Pass& pass : passes()) {
+      std::string defines = pass.defines;
+      if (defines.rfind("defines", 0) == 0) defines = data.defines + defines.substr(7);
+      const std::string fragment = "#version 410 core\n" + defines + shader_library_source() +
+                                   (pass.seed ? kSeedSource : "") + pass_main(pass.call);
+      const gl::GlProgram program(gl::fullscreen_triangle_vertex_source(), fragment, pass.name);
+      target.bind();
+      atmosphere.bind(program.id());
+      set_uniforms(program.id(), camera(width, height, pass.sun_zenith_deg), width, height, altitude_m, pass.distance_m);
+      const int n = pass.seed ? seed_frames : frames;
+      std::vector<double> ms;
+      for (int f = -1; f < n; ++f) {  // frame -1 warms up (the driver compiles on first draw)
+        glFinish();
+        const auto t0 = std::chrono::steady_clock::now();
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glFinish();
+        const double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        if (f >= 0) ms.push_back(dt);
+      }
+      gl::check_gl_error(pass.name);
+      const double m = median(ms);
+      if (!std::strcmp(pass.name, "lut")) lut_ms = m;
+      if (pass.seed) seed_ms = m;
+      const std::string reads = pass.seed ? "0 (densities only)" : std::to_string(fetches_per_pixel(pass, width, height, altitude_m));
+      std::printf("| %s | %s | %.0f | %.1f | %.1f | %d | %s |\n", pass.name, pass.what, pass.sun_zenith_deg, m,
+                  *std::min_element(ms.begin(), ms.end()), n, reads.c_str());
+    }
+    std::printf("\nseed / lut: %.1fx\n", lut_ms > 0.0 ? seed_ms / lut_ms : 0.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atmolut_gl_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
