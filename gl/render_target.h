@@ -20,6 +20,9 @@ class FloatTarget {
   // Attachment k's texels, RGBA, row by row from the bottom (glReadPixels' order).
   std::vector<float> read(int k) const;
 
+  // Attachment k's texture (GL_TEXTURE_2D, RGBA32F, nearest filtering until the caller sets
+  // other sampler state), e.g. to sample it in a later pass.
+  unsigned texture(int k) const { return textures_[static_cast<std::size_t>(k)]; }
   int width() const { return width_; }
   int height() const { return height_; }
 

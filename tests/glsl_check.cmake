@@ -7,12 +7,15 @@ foreach(file IN LISTS FILES)
   string(APPEND library "// ---- ${file}\n${text}\n")
 endforeach()
 set(main "out vec4 color;
+uniform sampler2D sky_rest, sky_mie;
 void main() {
   vec3 up = vec3(0.0, 0.0, 1.0), view = vec3(0.6, 0.0, 0.8), sun = vec3(0.0, 0.6, 0.8), t, r;
   vec3 sum = atmo_sky_radiance(1.0, up, view, sun, true, t) + atmo_radiance_to_point(1.0, up, view, 1e4, sun, false, t);
   atmo_view(1.0, 0.5, 0.7, 0.3, -1.0, true, r, t);
   sum += r + atmo_transmittance_to_top(10.0, 0.2) + atmo_transmittance_to_sun(10.0, 0.1) + atmo_sun_irradiance(0.0, 0.3)
-       + atmo_sky_irradiance(0.0, 0.3);
+       + atmo_sky_irradiance(0.0, 0.3) + atmo_sky_from_view_table(sky_rest, sky_mie, 1.0, up, view, sun);
+  vec3 mie;
+  sum += atmo_sky_view_texel(3, 4, 192, 108, 1.0, 0.7, true, mie) + mie;
   color = vec4(sum, 1.0);
 }
 ")

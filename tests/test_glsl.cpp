@@ -102,5 +102,57 @@ TEST_P(GlslAgainstLutSet, SameLightAsTheLibrary) {
 INSTANTIATE_TEST_SUITE_P(Presets, GlslAgainstLutSet, ::testing::ValuesIn(glsl_cases()),
                          [](const ::testing::TestParamInfo<GlslCase>& param_info) { return param_info.param.name; });
 
+// The per-frame sky-view table (atmolut_sky_view.glsl) against the full evaluation of each
+// view, for a camera on the ground, in flight and at the top, sun high and low: the table's
+// interpolation error. 192 x 108 texels, the size Hillaire 2020 uses.
+TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
+  const GlslCase c{"earth", preset("earth")};
+  const LutSet& luts = baked(c);
+  const ShaderData data = shader_data(luts);
+  ASSERT_EQ(g::bind(data), "");
+  constexpr int kW = 192, kH = 108;
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (double altitude : {1.0, 10000.0, 59000.0})
+    for (double sun_zenith_deg : {30.0, 80.0}) {
+      const double sz = sun_zenith_deg * std::acos(-1.0) / 180.0;
+      std::vector<float> rest(size_t(kW) * kH * 4), mie(rest.size());
+      for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+          g::vec3 m;
+          const g::vec3 l = g::atmo_sky_view_texel(x, y, kW, kH, float(altitude), float(std::cos(sz)), true, m);
+          const size_t i = (size_t(y) * kW + x) * 4;
+          const g::vec4 el = g::atmo_sky_view_encode(l), em = g::atmo_sky_view_encode(m);
+          for (int k = 0; k < 4; ++k) {
+            rest[i + k] = el[k];
+            mie[i + k] = em[k];
+          }
+        }
+      g::sampler2D t_rest, t_mie;
+      t_rest.texels = rest.data();
+      t_mie.texels = mie.data();
+      t_rest.width = t_mie.width = kW;
+      t_rest.height = t_mie.height = kH;
+      const g::vec3 up(0.0f, 0.0f, 1.0f), sun(float(std::sin(sz)), 0.0f, float(std::cos(sz)));
+      std::vector<RadianceTransmittance> got, want;
+      for (int i = 0; i < 2000; ++i) {
+        const double z = std::acos(1.0 - 2.0 * u(rng)), a = 2.0 * std::acos(-1.0) * u(rng);
+        const g::vec3 view(float(std::sin(z) * std::cos(a)), float(std::sin(z) * std::sin(a)), float(std::cos(z)));
+        g::vec3 t;
+        want.push_back({to_rgb(g::atmo_sky_radiance(float(altitude), up, view, sun, true, t)), Rgb(1.0)});
+        got.push_back({to_rgb(g::atmo_sky_from_view_table(t_rest, t_mie, float(altitude), up, view, sun)), Rgb(1.0)});
+      }
+      const RadianceErrors e = compare_radiance(got, want);
+      std::printf("sky view %dx%d, camera %.0f m, sun %.0f deg: radiance p50 %.2e p99 %.2e max %.2e\n", kW, kH, altitude,
+                  sun_zenith_deg, e.radiance.p50, e.radiance.p99, e.radiance.max);
+      EXPECT_EQ(e.radiance.non_finite, 0u);
+      // Measured: in the air p99 3e-3 to 6e-3, max 2.6e-2; 1 km below the top, where the limb's
+      // bright band is a few rows wide, p99 3.1e-2, max 4.7e-2.
+      const bool near_top = altitude > 0.5 * c.params.thickness();
+      EXPECT_LE(e.radiance.p99, near_top ? 4e-2 : 8e-3);
+      EXPECT_LE(e.radiance.max, near_top ? 6e-2 : 3.5e-2);
+    }
+}
+
 }  // namespace
 }  // namespace atmolut

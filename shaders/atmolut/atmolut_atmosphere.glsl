@@ -113,11 +113,15 @@ bool atmo_near_shadow(float r, float h, float mu, float mu_s, float nu, float d,
   return lowest < ATMO_TWILIGHT_MU_S;
 }
 
-// Radiance and transmittance of a segment. A whole ray outside the twilight band is one lookup
-// of the 4D table(s); a ray in the band integrates its single scattering along it (the orders
-// from the table); a segment cut short integrates everything along it, so it is never negative.
-vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) transmittance) {
+// Radiance and transmittance of a segment, with order 1's Mie light apart: the return value is
+// the rest, `mie` that light without its phase function (both in the units of
+// solar_irradiance; the radiance is the rest + mie * atmo_mie_phase(nu)). A whole ray outside
+// the twilight band is one lookup of the 4D table(s); a ray in the band integrates its single
+// scattering along it (the orders from the table); a segment cut short integrates everything
+// along it, so it is never negative.
+vec3 atmo_segment_radiance_parts(AtmoSegment seg, bool include_multiple, OUT(vec3) transmittance, OUT(vec3) mie) {
   transmittance = vec3(1.0f);
+  mie = vec3(0.0f);
   if (!seg.in_air || !(seg.air_m > 0.0f)) return vec3(0.0f);
   AtmoPoint p;
   p.r = seg.r;
@@ -128,8 +132,10 @@ vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) tra
   bool hits = seg.ray_hits_ground;
   float full = atmo_distance_to_boundary(r, h, seg.mu, hits);
   float d = min(seg.air_m, full);
-  transmittance = d >= full && !hits ? atmo_transmittance_of(atmo_od_columns_to_top_at_distance(atmo_od_row(r, h), full))
-                                     : atmo_transmittance_along(r, h, seg.mu, d, hits);
+  // Every segment as the difference of its two ends' columns (a whole ray to the top ends on a
+  // zero column): one path for all, whose start the direct integration shares.
+  vec4 start = atmo_od_ray_start(r, h, seg.mu, hits);
+  transmittance = atmo_transmittance_of(atmo_od_columns_along(start, r, h, seg.mu, d, hits));
   if (atmo.scattering.present == 0) return vec3(0.0f);
   // One call site per path, so that a SIMD software rasteriser, which runs both sides of a
   // branch, runs each once: the direct integration where the segment is cut short (everything)
@@ -143,22 +149,31 @@ vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) tra
   twilight = false;
 #else
   if (cut || twilight) {
-    AtmoIntegral sum = atmo_integrate_segment(r, h, seg.mu, seg.mu_s, seg.nu, d, hits,
+    AtmoIntegral sum = atmo_integrate_segment(start, r, h, seg.mu, seg.mu_s, seg.nu, d, hits,
                                               cut && include_multiple && ATMO_HAS_TRANSFER);
-    light = sum.rayleigh * atmo_rayleigh_phase(seg.nu) + sum.mie * atmo_mie_phase(seg.nu) + sum.multiple;
+    light = sum.rayleigh * atmo_rayleigh_phase(seg.nu) + sum.multiple;
+    mie = sum.mie;
   }
 #endif
   if (!cut) {
     // The exact mode's orders are in their own table; the fast mode's in the scattering table.
     bool own_table = ATMO_HAS_MULTIPLE_TABLE;
+    vec3 table_mie;
     light += atmo_table_light(atmo.scattering, 0, atmo_table_ray(atmo.scattering, r, h, seg.mu, hits, full), seg.mu_s,
-                              seg.nu, !twilight, include_multiple && !own_table);
+                              seg.nu, !twilight, include_multiple && !own_table, table_mie);
+    mie += table_mie;
     if (include_multiple && own_table) {
       light += atmo_table_light(atmo.multiple, 1, atmo_table_ray(atmo.multiple, r, h, seg.mu, hits, full), seg.mu_s,
-                                seg.nu, false, true);
+                                seg.nu, false, true, table_mie);
     }
   }
+  mie *= atmo.solar_irradiance;
   return light * atmo.solar_irradiance;
+}
+vec3 atmo_segment_radiance(AtmoSegment seg, bool include_multiple, OUT(vec3) transmittance) {
+  vec3 mie;
+  vec3 rest = atmo_segment_radiance_parts(seg, include_multiple, transmittance, mie);
+  return rest + mie * atmo_mie_phase(seg.nu);
 }
 
 // A view given by cosines from altitude h (what `atmolut query` takes): radiance and

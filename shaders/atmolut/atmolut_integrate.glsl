@@ -214,8 +214,9 @@ void atmo_integrate_piece(INOUT(AtmoIntegral) sum, vec4 start, float r, float h,
 // The segment [0, d] of the ray (r, h, mu) with the sun at (mu_s, nu): single scattering
 // phase-free per component over its lit pieces, and with with_multiple the orders' light from
 // the transfer table over all of it, uncut (unit solar irradiance).
-AtmoIntegral atmo_integrate_segment(float r, float h, float mu, float mu_s, float nu, float d, bool ray_hits_ground,
-                                    bool with_multiple) {
+// start: the columns of the ray's start (atmo_od_ray_start).
+AtmoIntegral atmo_integrate_segment(vec4 start, float r, float h, float mu, float mu_s, float nu, float d,
+                                    bool ray_hits_ground, bool with_multiple) {
   AtmoIntegral sum;
   sum.rayleigh = vec3(0.0f);
   sum.mie = vec3(0.0f);
@@ -230,7 +231,6 @@ AtmoIntegral atmo_integrate_segment(float r, float h, float mu, float mu_s, floa
   // r^2 (1 - mu_s^2) - R_g^2 as rho^2 - r^2 mu_s^2: no cancellation of r^2 against R_g^2.
   float c = atmo_rho2(h) - r * r * mu_s * mu_s;
   atmo_insert_roots(cuts, (1.0f - nu) * (1.0f + nu), r * (mu - mu_s * nu), c, 0.0f, d, 0.0f, 1.0f);
-  vec4 start = atmo_od_ray_start(r, h, mu, ray_hits_ground);
   // Pieces 0 to 2: the lit ones between the cuts, single scattering; piece 3: the orders' light,
   // smooth across the shadow's edge, over the whole segment. One call site (see
   // atmo_segment_radiance).

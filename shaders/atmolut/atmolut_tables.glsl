@@ -151,9 +151,19 @@ float atmo_quantity_weight(int q, float nu, bool single, bool multiple) {
   if (q == 3) return multiple ? atmo_mie_by_mie(nu) : 0.0f;
   return 0.0f;
 }
+// Quantity `kind`'s light added: order 1's Mie light phase-free to mie (the caller applies the
+// phase), any other with its weight to light.
+void atmo_add_quantity(int kind, vec3 value, float nu, bool single, bool multiple, INOUT(vec3) light, INOUT(vec3) mie) {
+  if (kind == 1) {
+    if (single) mie += value;
+  } else {
+    light += atmo_quantity_weight(kind, nu, single, multiple) * value;
+  }
+}
 // The table's light for a view (unit solar irradiance): its quantities blended in log space, each
-// times its weight, times the ray-length factor.
-vec3 atmo_table_light(AtmoTable4D t, int which, AtmoTableRay ray, float mu_s, float nu, bool single, bool multiple) {
+// times its weight, times the ray-length factor; order 1's Mie light apart, phase-free, in mie.
+vec3 atmo_table_light(AtmoTable4D t, int which, AtmoTableRay ray, float mu_s, float nu, bool single, bool multiple,
+                      OUT(vec3) mie) {
   float s = atmo_scattering_mu_s_position(t, mu_s);
   float n = atmo_scattering_nu_position(t, ray.mu, mu_s, nu);
   int n0 = min(int(floor(n)), t.nu - 1);
@@ -174,10 +184,13 @@ vec3 atmo_table_light(AtmoTable4D t, int which, AtmoTableRay ray, float mu_s, fl
       v[k] = exp(logs);
     }
   }
-  vec3 light = atmo_quantity_weight(t.quantity0, nu, single, multiple) * vec3(v[0].x, v[0].y, v[0].z);
-  if (t.quantities > 1) light += atmo_quantity_weight(t.quantity1, nu, single, multiple) * vec3(v[0].w, v[1].x, v[1].y);
-  if (t.quantities > 2) light += atmo_quantity_weight(t.quantity2, nu, single, multiple) * vec3(v[1].z, v[1].w, v[2].x);
-  if (t.quantities > 3) light += atmo_quantity_weight(t.quantity3, nu, single, multiple) * vec3(v[2].y, v[2].z, v[2].w);
+  vec3 light = vec3(0.0f);
+  mie = vec3(0.0f);
+  atmo_add_quantity(t.quantity0, vec3(v[0].x, v[0].y, v[0].z), nu, single, multiple, light, mie);
+  if (t.quantities > 1) atmo_add_quantity(t.quantity1, vec3(v[0].w, v[1].x, v[1].y), nu, single, multiple, light, mie);
+  if (t.quantities > 2) atmo_add_quantity(t.quantity2, vec3(v[1].z, v[1].w, v[2].x), nu, single, multiple, light, mie);
+  if (t.quantities > 3) atmo_add_quantity(t.quantity3, vec3(v[2].y, v[2].z, v[2].w), nu, single, multiple, light, mie);
+  mie *= ray.factor;
   return light * ray.factor;
 }
 

@@ -52,6 +52,7 @@ inline void linear_axis(float u, int n, int& i0, float& w) {
 }
 }  // namespace emulation
 
+inline ivec2 textureSize(const sampler2D& s, int) { return ivec2(s.width, s.height); }
 inline vec4 texelFetch(const sampler2D& s, ivec2 p, int) {
   ++emulation::fetches;
   return s.at(p.x, p.y, 0);
@@ -101,6 +102,7 @@ inline vec4 textureLod(const sampler2DArray& s, vec3 uvl, float) {
 #include "../../shaders/atmolut/atmolut_tables.glsl"
 #include "../../shaders/atmolut/atmolut_integrate.glsl"
 #include "../../shaders/atmolut/atmolut_atmosphere.glsl"
+#include "../../shaders/atmolut/atmolut_sky_view.glsl"
 #undef uniform
 #undef IN
 #undef OUT

@@ -1,0 +1,106 @@
+// atmolut_sky_view.glsl: the sky seen from one camera under one sun as a small 2D table, made
+// once per frame by the full evaluation and read by a sky pass at two fetches a pixel (Hillaire
+// 2020's sky-view table). The sky is symmetric about the sun's vertical plane, so the table
+// covers the view's azimuth from the sun, phi in [0, pi], along x (texel 0 towards the sun,
+// texel W - 1 away from it). Along y, the view's zenith angle: the upper half from the zenith
+// (row 0) to the horizon (row H/2 - 1), the lower half from the horizon (row H/2) to the nadir,
+// each by the square root of the angle's distance from the horizon, so that rows crowd where the
+// light changes fastest; a lookup stays in its half, so filtering never crosses the horizon.
+// RGB of texture 0: the log of the light less order 1's Mie light; of texture 1: the log of that
+// light without its phase function, which the pass applies per pixel (the forward peak is too
+// sharp for the table). atmo_sky_view_encode gives what a texel stores.
+
+// The horizon's zenith angle from altitude h.
+float atmo_sky_view_horizon_zenith(float altitude_m) {
+  float h = max(altitude_m, 0.0f);
+  return acos(atmo_horizon_mu(atmo.bottom_radius + h, atmo_rho(h)));
+}
+
+// The view of texel (x, y) of a W x H table, as the local cosines: its zenith cosine mu and sine,
+// and its azimuth from the sun's, cos_phi; whether it is in the lower half.
+struct AtmoSkyViewDirection {
+  float mu, sin_mu, cos_phi, sin_phi;
+  bool lower;
+};
+AtmoSkyViewDirection atmo_sky_view_direction(int x, int y, int width, int height, float horizon_zenith) {
+  int half_rows = height / 2;
+  float theta;
+  AtmoSkyViewDirection v;
+  v.lower = y >= half_rows;
+  if (!v.lower) {
+    float s = 1.0f - float(y) / float(half_rows - 1);
+    theta = horizon_zenith * (1.0f - s * s);
+  } else {
+    float s = float(y - half_rows) / float(half_rows - 1);
+    theta = horizon_zenith + (ATMO_PI - horizon_zenith) * s * s;
+  }
+  float phi = ATMO_PI * float(x) / float(width - 1);
+  v.mu = cos(theta);
+  v.sin_mu = sin(theta);
+  v.cos_phi = cos(phi);
+  v.sin_phi = sin(phi);
+  return v;
+}
+
+// What texel (x, y) holds, for a camera at altitude h with the sun at zenith cosine mu_s: the
+// light less order 1's Mie light (returned) and that light phase-free (mie). The half decides
+// whether the view reaches the ground (its own test could flip at the horizon row).
+vec3 atmo_sky_view_texel(int x, int y, int width, int height, float altitude_m, float mu_s, bool include_multiple,
+                         OUT(vec3) mie) {
+  AtmoSkyViewDirection v = atmo_sky_view_direction(x, y, width, height, atmo_sky_view_horizon_zenith(altitude_m));
+  float sin_s = sqrt(max((1.0f - mu_s) * (1.0f + mu_s), 0.0f));
+  // The sun at azimuth 0: nu = sin(theta) sin(theta_s) cos(phi) + mu mu_s.
+  float nu = v.sin_mu * sin_s * v.cos_phi + v.mu * mu_s;
+  // The direction from the centre to the view's closest point is up less the view's part along
+  // it; the sun's cosine to it, over sin_mu.
+  float sun_across = v.sin_mu > 0.0f ? (mu_s - v.mu * nu) / v.sin_mu : 0.0f;
+  AtmoSegment seg = atmo_segment(altitude_m, v.mu, v.sin_mu, mu_s, nu, sun_across, -1.0f);
+  if (seg.in_air && seg.ray_hits_ground != v.lower) {
+    seg.ray_hits_ground = v.lower;
+    AtmoPoint p;
+    p.r = seg.r;
+    p.h = seg.h;
+    p = atmo_clamp_point(p);
+    seg.mu = v.lower ? min(seg.mu, atmo_horizon_mu(p.r, atmo_rho(p.h))) : max(seg.mu, atmo_horizon_mu(p.r, atmo_rho(p.h)));
+    seg.air_m = atmo_distance_to_boundary(p.r, p.h, seg.mu, v.lower);
+    seg.in_air = seg.air_m > 0.0f;
+  }
+  vec3 transmittance;
+  return atmo_segment_radiance_parts(seg, include_multiple, transmittance, mie);
+}
+
+// What a texel stores of its light: the log (blended by the sampler in log space, as the 4D
+// tables are: the light falls exponentially towards the horizon and into the shadow), floored at
+// 1e-30.
+vec4 atmo_sky_view_encode(vec3 light) { return vec4(log(max(light, vec3(1.0e-30f))), 0.0f); }
+
+// The sky pass: the radiance of a whole view from a camera at altitude h (zenith `up`, sun
+// `sun_dir`, unit vectors) from the frame's table of width x height texels (texture 0: the
+// light less order 1's Mie light, texture 1: that light phase-free).
+vec3 atmo_sky_from_view_table(sampler2D rest, sampler2D mie, float altitude_m, vec3 up, vec3 view_dir, vec3 sun_dir) {
+  ivec2 size = textureSize(rest, 0);
+  float horizon_zenith = atmo_sky_view_horizon_zenith(altitude_m);
+  float mu = clamp(dot(up, view_dir), -1.0f, 1.0f);
+  float theta = acos(mu);
+  // The view's azimuth from the sun's about up: cos_phi from the two horizontal components.
+  vec3 view_h = view_dir - mu * up;
+  vec3 sun_h = sun_dir - dot(up, sun_dir) * up;
+  float norms = length(view_h) * length(sun_h);
+  float cos_phi = norms > 0.0f ? clamp(dot(view_h, sun_h) / norms, -1.0f, 1.0f) : 1.0f;
+  float x = acos(cos_phi) / ATMO_PI * float(size.x - 1);
+  int half_rows = size.y / 2;
+  float r = atmo.bottom_radius + max(altitude_m, 0.0f);
+  bool lower = atmo_ray_hits_ground(r, max(altitude_m, 0.0f), mu);
+  float y;
+  if (!lower) {
+    float s = sqrt(clamp((horizon_zenith - theta) / horizon_zenith, 0.0f, 1.0f));
+    y = float(half_rows - 1) * (1.0f - s);
+  } else {
+    float s = sqrt(clamp((theta - horizon_zenith) / (ATMO_PI - horizon_zenith), 0.0f, 1.0f));
+    y = float(half_rows) + float(half_rows - 1) * s;
+  }
+  vec2 uv = vec2((x + 0.5f) / float(size.x), (y + 0.5f) / float(size.y));
+  vec4 a = exp(textureLod(rest, uv, 0.0f));
+  vec4 b = exp(textureLod(mie, uv, 0.0f));
+  return vec3(a.x, a.y, a.z) + vec3(b.x, b.y, b.z) * atmo_mie_phase(dot(view_dir, sun_dir));
+}
