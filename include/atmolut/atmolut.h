@@ -12,3 +12,4 @@
 #include "atmolut/params.h"
 #include "atmolut/physics.h"
 #include "atmolut/scattering_lut.h"
+#include "atmolut/views.h"
