@@ -14,20 +14,9 @@
 #include <atmolut/methods.h>
 
 #include "commands.h"
+#include "display.h"
 
 namespace atmolut::cli {
-
-namespace {
-
-// Radiance to display: divide by the sun's colour (the sun is white), expose, tone map
-// (1 - exp(-x)), encode as sRGB.
-unsigned char to_display(double radiance_over_sun, double exposure) {
-  const double x = 1.0 - std::exp(-std::max(radiance_over_sun, 0.0) * exposure);
-  const double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-  return static_cast<unsigned char>(std::clamp(s * 255.0 + 0.5, 0.0, 255.0));
-}
-
-}  // namespace
 
 void run_render(const AtmosphereParams& params_in, const std::optional<std::string>& luts_dir,
                 const RenderOptions& o, std::ostream& log) {
