@@ -1,0 +1,18 @@
+# atmolut-viewer: headless for now (EGL surfaceless through atmolut::gl). Added by the top level
+# where atmolut::gl is built.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+# pkg-config rather than OpenImageIOConfig.cmake (apps/CMakeLists.txt says why).
+pkg_check_modules(VIEWER_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# The scene and its screenshots as a library too: the GL tests render through it.
+add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp)
+target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${PROJECT_SOURCE_DIR}/gl ${PROJECT_SOURCE_DIR}/apps/common)
+target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl PRIVATE PkgConfig::EPOXY PkgConfig::VIEWER_OIIO
+  atmolut_warnings)
+
+add_executable(atmolut_viewer main.cpp)
+set_target_properties(atmolut_viewer PROPERTIES OUTPUT_NAME atmolut-viewer)
+target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_core atmolut::exr CLI11::CLI11 atmolut_warnings)
+install(TARGETS atmolut_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

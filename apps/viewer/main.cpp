@@ -1,0 +1,105 @@
+// atmolut-viewer: the baked atmosphere over the ground sphere, sampled per pixel by the shared
+// GLSL. This slice is headless: --screenshot renders one view on an EGL surfaceless context and
+// exits (the window, the UI and the scene's objects come later).
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include <atmolut/atmolut.h>
+#include <atmolut/exr.h>
+#include <atmolut/gl.h>
+
+#include "image_io.h"
+#include "scene_gl.h"
+
+using namespace atmolut;
+
+namespace {
+
+struct Options {
+  std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot;
+  double exposure = 10.0;
+  int frames = 0;
+};
+
+void parse_size(const std::string& text, int& width, int& height) {
+  char x = 0;
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%n", &width, &x, &height, &used) != 3 || (x != 'x' && x != 'X') ||
+      size_t(used) != text.size() || width < 1 || height < 1 || width > 16384 || height > 16384)
+    throw Error("--size: expected WxH (1 to 16384 each), got \"" + text + "\"");
+}
+
+// The atmosphere: a baked folder, a configuration, a preset, or the view's own (seed-scene's).
+LutSet load_atmosphere(const Options& o) {
+  if (!o.luts_dir.empty()) return load_lut_set(o.luts_dir);
+  if (!o.config_path.empty()) return bake(load_params_file(o.config_path));
+  std::string name = o.preset_name;
+  if (name.empty()) name = view_preset(o.view, preset("earth")).atmosphere;
+  return bake(preset(name.empty() ? "earth" : name));
+}
+
+int run(const Options& o) {
+  int width = 0, height = 0;
+  parse_size(o.size, width, height);
+  view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
+  if (o.screenshot.empty()) {
+    std::fprintf(stderr, "atmolut-viewer: the window mode is not built yet; --screenshot FILE renders headless\n");
+    return 2;
+  }
+  set_file_threads(int(std::max(1u, std::thread::hardware_concurrency())));
+  const LutSet luts = load_atmosphere(o);
+  const ViewPreset view = view_preset(o.view, luts.params());
+  const gl::GlContext context;
+  viewer::SceneRenderer renderer(luts);
+  const viewer::LinearImage image = renderer.render(view, width, height);
+  viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, o.exposure);
+  std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
+            << ", on " << context.renderer() << ")\n";
+  if (o.frames > 0) {
+    std::vector<double> ms = renderer.time_frames(view, width, height, o.frames);
+    std::sort(ms.begin(), ms.end());
+    std::printf("%s %dx%d: %.1f ms per frame (median of %d, min %.1f, glFinish after each)\n", view.name.c_str(),
+                width, height, ms[ms.size() / 2], o.frames, ms.front());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"atmolut-viewer: the baked atmosphere over its planet, sampled per pixel in GLSL"};
+  Options o;
+  auto* p = app.add_option("--preset", o.preset_name, "built-in atmosphere: earth (default), seed, mars");
+  auto* c = app.add_option("--config", o.config_path, "atmosphere configuration JSON (docs/configuration.md)");
+  auto* l = app.add_option("--luts", o.luts_dir, "baked folder (else baked in memory at start-up)");
+  p->excludes(c);
+  l->excludes(p)->excludes(c);
+  app.add_option("--view", o.view, "view preset (docs/views.md): ground-noon (default), sunset, twilight, "
+                                   "flight-10km, orbit-400km, space, seed-scene");
+  app.add_option("--size", o.size, "image size WxH (default 1280x720)");
+  app.add_option("--screenshot", o.screenshot, "render headless to FILE and exit: .png tone-mapped, .exr linear");
+  app.add_option("--exposure", o.exposure, "exposure before tone mapping (default 10)");
+  app.add_option("--frames", o.frames, "then time this many frames and print ms per frame (median)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "atmolut-viewer: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atmolut-viewer: internal error: %s\n", e.what());
+    return 3;
+  }
+}
