@@ -71,7 +71,7 @@ const std::vector<Entry>& entries() {
       {"flight-10km", [](const AtmosphereParams& p) { return with_sun(horizon_at(p, 10e3), 60.0, 45.0); }},
       {"orbit-400km", [](const AtmosphereParams& p) { return with_sun(horizon_at(p, 400e3), 70.0, 30.0); }},
       // 4 top radii out, a 40 degree field: the top sphere's angular radius asin(1/4) = 14.5 deg.
-      {"space", [](const AtmosphereParams& p) { return with_sun(far_camera(4.0 * p.top_radius, 0.0, 40.0), 45.0, 90.0); }},
+      {"space", [](const AtmosphereParams& p) { return with_sun(far_camera(4.0 * p.top_radius, 0.0, 40.0), 60.0, 90.0); }},
       // The seed paper gives no camera: 3 top radii out with its rasteriser's 45 degree field,
       // pitched up 12 degrees so the planet fills the lower part of the frame, the sun above
       // it on the camera's side (the paper's figure 0 shows the planet at the bottom).

@@ -41,6 +41,10 @@ if(TARGET atmolut::gl)
   target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/gl)  # render_target.h
   target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
     atmolut_warnings)
+  if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet
+    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp)
+    target_link_libraries(atmolut_gl_tests PRIVATE atmolut_viewer_core)
+  endif()
   # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.
   gtest_add_tests(TARGET atmolut_gl_tests TEST_LIST atmolut_gl_test_names)
   set_tests_properties(${atmolut_gl_test_names} PROPERTIES LABELS gl

@@ -1,0 +1,110 @@
+// atmolut-viewer's frame on the GL driver (llvmpipe in CI): every view preset read back as
+// linear radiance against the same pixels in C++ from LutSet (apps/viewer/scene.h), and the
+// pictures' plausibility.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include <atmolut/accuracy.h>
+#include <atmolut/atmolut.h>
+#include <atmolut/gl.h>
+
+#include "gl_test_context.h"
+#include "scene.h"
+#include "scene_gl.h"
+
+namespace atmolut {
+namespace {
+
+constexpr int kWidth = 96, kHeight = 54;
+
+Rgb pixel(const viewer::LinearImage& image, int x, int y) {
+  const float* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+  return Rgb(p[0], p[1], p[2]);
+}
+bool ground(const viewer::LinearImage& image, int x, int y) {
+  return image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4 + 3] > 0.5f;
+}
+
+// p99 of the radiance error (accuracy.h's radiance_error: the largest channel, floored at 1e-3
+// of the channel's p90 over the image): measured 1.1e-4 to 1.5e-3 over the presets.
+void check_parity(const LutSet& luts, const std::string& name) {
+  viewer::SceneRenderer renderer(luts);
+  const ViewPreset view = view_preset(name, luts.params());
+  const viewer::LinearImage image = renderer.render(view, kWidth, kHeight);
+  std::vector<RadianceTransmittance> got, want;
+  int mismatched = 0, ground_pixels = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const viewer::ScenePixel cpu = viewer::cpu_pixel(luts, view, kWidth, kHeight, x, y);
+      mismatched += cpu.ground != ground(image, x, y);
+      ground_pixels += cpu.ground;
+      got.push_back({pixel(image, x, y), Rgb(1.0)});
+      want.push_back({cpu.radiance, Rgb(1.0)});
+    }
+  const RadianceErrors e = compare_radiance(got, want);
+  std::printf("viewer parity %s (%dx%d, %d ground pixels): radiance p50 %.2e p99 %.2e max %.2e, %d pixels "
+              "classified apart\n",
+              name.c_str(), kWidth, kHeight, ground_pixels, e.radiance.p50, e.radiance.p99, e.radiance.max, mismatched);
+  EXPECT_EQ(e.radiance.non_finite, 0u) << name;
+  EXPECT_LE(e.radiance.p99, 5e-3) << name;
+  EXPECT_LE(mismatched, kWidth * kHeight / 200) << name;
+  gl::check_gl_error("the viewer parity test");
+}
+
+TEST(Viewer, ParityWithLutSetOnEveryPreset) {
+  test_context();
+  const LutSet earth = bake(preset("earth"));
+  const LutSet seed = bake(preset("seed"));
+  for (const std::string& name : view_preset_names()) {
+    SCOPED_TRACE(name);
+    check_parity(view_preset(name, earth.params()).atmosphere == "seed" ? seed : earth, name);
+  }
+}
+
+// Radiance over the sun's colour, as the EXR screenshot holds it.
+Rgb over_sun(const LutSet& luts, const Rgb& radiance) { return radiance / luts.params().solar_irradiance; }
+
+TEST(Viewer, PicturesArePlausible) {
+  test_context();
+  const LutSet luts = bake(preset("earth"));
+  viewer::SceneRenderer renderer(luts);
+  const auto render = [&](const char* name) { return renderer.render(view_preset(name, luts.params()), kWidth, kHeight); };
+  const viewer::LinearImage noon = render("ground-noon"), sunset = render("sunset"), space = render("space");
+  // The highest view in the noon frame (30 degrees up): blue over green over red.
+  const Rgb top = over_sun(luts, pixel(noon, kWidth / 2, 0));
+  EXPECT_GT(top.b, top.g);
+  EXPECT_GT(top.g, top.r);
+  // The row just above the horizon (mid-frame): redder at sunset than at noon.
+  const auto horizon_red_over_blue = [&](const viewer::LinearImage& image) {
+    Rgb sum(0.0);
+    for (int x = 0; x < kWidth; ++x) {
+      EXPECT_FALSE(ground(image, x, kHeight / 2 - 1));
+      EXPECT_TRUE(ground(image, x, kHeight / 2));
+      sum += over_sun(luts, pixel(image, x, kHeight / 2 - 1));
+    }
+    return sum.r / sum.b;
+  };
+  const double noon_ratio = horizon_red_over_blue(noon), sunset_ratio = horizon_red_over_blue(sunset);
+  std::printf("horizon r/b: noon %.3f, sunset %.3f; noon's top pixel %.4f %.4f %.4f\n", noon_ratio, sunset_ratio,
+              top.r, top.g, top.b);
+  EXPECT_GT(sunset_ratio, 2.0 * noon_ratio);
+  // From space: black corners (no air, no planet), a lit disc in the middle, its day side (the
+  // sun is to the right, 60 degrees from the view's axis: the terminator at 0.5 of the disc's
+  // radius left of the centre, which is 19 pixels) brighter than its night side (0.75 left).
+  for (int x : {0, kWidth - 1})
+    for (int y : {0, kHeight - 1}) {
+      EXPECT_EQ(pixel(space, x, y), Rgb(0.0));
+      EXPECT_FALSE(ground(space, x, y));
+    }
+  EXPECT_TRUE(ground(space, kWidth / 2, kHeight / 2));
+  const Rgb centre = over_sun(luts, pixel(space, kWidth / 2, kHeight / 2));
+  EXPECT_GT(centre.r + centre.g + centre.b, 0.01);
+  const Rgb day = pixel(space, kWidth / 2 + 8, kHeight / 2), night = pixel(space, kWidth / 2 - 15, kHeight / 2);
+  EXPECT_GT(day.g, 10.0 * night.g);
+  gl::check_gl_error("the viewer plausibility test");
+}
+
+}  // namespace
+}  // namespace atmolut
