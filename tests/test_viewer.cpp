@@ -28,7 +28,8 @@ bool ground(const viewer::LinearImage& image, int x, int y) {
 }
 
 // p99 of the radiance error (accuracy.h's radiance_error: the largest channel, floored at 1e-3
-// of the channel's p90 over the image): measured 1.1e-4 to 1.5e-3 over the presets.
+// of the channel's p90 over the image): measured p99 6e-6 to 8.5e-5 on llvmpipe over the presets
+// (max 2.9e-4, from space); the bound, the 0.5 %, leaves room for a GPU's coarser filtering.
 void check_parity(const LutSet& luts, const std::string& name) {
   viewer::SceneRenderer renderer(luts);
   const ViewPreset view = view_preset(name, luts.params());
@@ -70,7 +71,9 @@ TEST(Viewer, PicturesArePlausible) {
   test_context();
   const LutSet luts = bake(preset("earth"));
   viewer::SceneRenderer renderer(luts);
-  const auto render = [&](const char* name) { return renderer.render(view_preset(name, luts.params()), kWidth, kHeight); };
+  const auto render = [&](const char* name) {
+    return renderer.render(view_preset(name, luts.params()), kWidth, kHeight);
+  };
   const viewer::LinearImage noon = render("ground-noon"), sunset = render("sunset"), space = render("space");
   // The highest view in the noon frame (30 degrees up): blue over green over red.
   const Rgb top = over_sun(luts, pixel(noon, kWidth / 2, 0));

@@ -88,10 +88,11 @@ TEST(Views, SpaceHoldsTheWholePlanet) {
       SCOPED_TRACE(std::string(atmosphere) + " " + std::to_string(w) + "x" + std::to_string(h));
       int hits = 0;
       // Every pixel on the image's border misses the atmosphere's top sphere.
-      for (int x = 0; x < w; ++x)
-        for (int y : {0, h - 1}) hits += intersect_sphere(v.position, pixel_ray(v, w, h, x, y).direction, {}, params.top_radius).hit;
-      for (int y = 0; y < h; ++y)
-        for (int x : {0, w - 1}) hits += intersect_sphere(v.position, pixel_ray(v, w, h, x, y).direction, {}, params.top_radius).hit;
+      const auto hits_air = [&](int x, int y) {
+        return intersect_sphere(v.position, pixel_ray(v, w, h, x, y).direction, {}, params.top_radius).hit;
+      };
+      for (int x = 0; x < w; ++x) hits += hits_air(x, 0) + hits_air(x, h - 1);
+      for (int y = 0; y < h; ++y) hits += hits_air(0, y) + hits_air(w - 1, y);
       EXPECT_EQ(hits, 0);
       EXPECT_TRUE(intersect_sphere(v.position, v.forward, {}, params.bottom_radius).hit);
     }

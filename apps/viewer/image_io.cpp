@@ -37,7 +37,8 @@ void write_screenshot(const std::string& path, const LinearImage& image, const R
   const OIIO::TypeDesc type = linear ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
   const OIIO::ImageSpec spec(image.width, image.height, 3, type);
   const void* data = linear ? static_cast<const void*>(linear_rgb.data()) : static_cast<const void*>(display.data());
-  if (!out->open(path, spec) || !out->write_image(type, data) || !out->close()) throw Error(path + ": " + out->geterror());
+  if (!out->open(path, spec) || !out->write_image(type, data) || !out->close())
+    throw Error(path + ": " + out->geterror());
 }
 
 }  // namespace atmolut::viewer

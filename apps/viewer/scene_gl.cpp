@@ -45,19 +45,23 @@ void main() {
   vec3 view = normalize(far_point.xyz / far_point.w - near_point.xyz / near_point.w);
   float h = max(viewer_altitude_m, 0.0f);
   float d = viewer_ground_distance(h, viewer_up, view);
+  // One call site of the segment's radiance for the ground and the sky: a SIMD software
+  // rasteriser runs both sides of a branch, so two (atmo_radiance_to_point on the ground,
+  // atmo_sky_radiance in the sky) would cost twice. The bodies of those two functions: the
+  // segment to the (padded) hit on the ground, the whole view in the sky.
+  float max_distance = d >= 0.0f ? d * (1.0f + viewer_hit_pad) : -1.0f;
+  AtmoSegment seg = atmo_segment_from_vectors(h, viewer_up, view, viewer_sun, max_distance);
   vec3 transmittance;
-  vec3 radiance;
+  vec3 radiance = atmo_segment_radiance(seg, true, transmittance);
   if (d >= 0.0f) {
     float r = atmo.bottom_radius + h;
     float mu_s = atmo_mu_s_at(r, dot(viewer_up, viewer_sun), dot(view, viewer_sun), d, atmo.bottom_radius);
     vec3 surface = viewer_albedo * (atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s)) / ATMO_PI;
-    vec3 in_scatter = atmo_radiance_to_point(h, viewer_up, view, d * (1.0f + viewer_hit_pad), viewer_sun, true,
-                                             transmittance);
-    radiance = transmittance * surface + in_scatter;
+    radiance += transmittance * surface;
   } else {
-    radiance = atmo_sky_radiance(h, viewer_up, view, viewer_sun, true, transmittance);
     float alpha = atmo.sun_angular_radius;
-    if (dot(view, viewer_sun) > cos(alpha)) radiance += atmo.solar_irradiance / (ATMO_PI * alpha * alpha) * transmittance;
+    if (dot(view, viewer_sun) > cos(alpha))
+      radiance += atmo.solar_irradiance / (ATMO_PI * alpha * alpha) * transmittance;
   }
   viewer_color = vec4(radiance, d >= 0.0f ? 1.0f : 0.0f);
 }
