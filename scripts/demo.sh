@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in Earth default: bake the LUTs, render the sky and the planet,
-# and write the speed-versus-error report. Output goes to out/ (override: ./scripts/demo.sh DIR).
+# screenshot every view preset with atmolut-viewer, and write the speed-versus-error report.
+# Output goes to out/ (override: ./scripts/demo.sh DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -15,5 +16,16 @@ mkdir -p "$out"
 "$tool" render --luts "$out/earth" --view sky --sun-zenith-deg 75 --out "$out/sky_sun75.png"
 "$tool" render --luts "$out/earth" --view sky --sun-zenith-deg 89 --out "$out/sky_sun89.png"
 "$tool" render --luts "$out/earth" --view space --sun-zenith-deg 60 --exposure 4 --out "$out/earth_from_space.png"
+# atmolut-viewer, where atmolut::gl is built (epoxy and EGL found): a screenshot of every view
+# preset (docs/views.md), rendered headless by the shared GLSL.
+if grep -q '/atmolut_viewer.dir' build/release/CMakeFiles/TargetDirectories.txt; then
+  cmake --build --preset release -j "$jobs" --target atmolut_viewer
+  viewer=build/release/apps/viewer/atmolut-viewer
+  for view in ground-noon sunset twilight flight-10km orbit-400km space; do
+    case $view in twilight) exposure=1000 ;; space) exposure=4 ;; *) exposure=10 ;; esac
+    "$viewer" --luts "$out/earth" --view "$view" --exposure "$exposure" --screenshot "$out/view_$view.png"
+  done
+  "$viewer" --view seed-scene --exposure 2 --screenshot "$out/view_seed-scene.png"
+fi
 "$tool" bench --preset earth --out "$out/report.md"
 echo "atmolut demo: results in $out/ (report.md, *.png, earth/)"
