@@ -5,7 +5,8 @@ include(GoogleTest)
 # One binary per label; gtest_discover_tests gives each test case its own CTest entry.
 add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_reference.cpp test_query.cpp
   test_exr.cpp test_in_scatter_exr.cpp test_half.cpp test_parametrization.cpp test_optical_depth_lut.cpp
-  test_fast_exp.cpp test_phase_moments.cpp test_transfer_source.cpp test_transfer_table.cpp test_sky_pass.cpp)
+  test_fast_exp.cpp test_phase_moments.cpp test_transfer_source.cpp test_transfer_table.cpp test_sky_pass.cpp
+  test_views.cpp)
 target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::reference atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -40,6 +41,10 @@ if(TARGET atmolut::gl)
   target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/gl)  # render_target.h
   target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
     atmolut_warnings)
+  if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet
+    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp)
+    target_link_libraries(atmolut_gl_tests PRIVATE atmolut_viewer_core)
+  endif()
   # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.
   gtest_add_tests(TARGET atmolut_gl_tests TEST_LIST atmolut_gl_test_names)
   set_tests_properties(${atmolut_gl_test_names} PROPERTIES LABELS gl
