@@ -4,7 +4,7 @@ project(atmolut VERSION 0.1.0 LANGUAGES CXX
 
 # Options a parent project can set before add_subdirectory(atmolut).
 option(ATMOLUT_BUILD_APPS "Build the atmolut command-line tool" ${PROJECT_IS_TOP_LEVEL})
-option(ATMOLUT_BUILD_VIEWER "Build atmolut-viewer (the GL sample) where atmolut::gl is built" ON)
+option(ATMOLUT_BUILD_VIEWER "Build atmolut-viewer (the GL sample) where atmolut::gl is built" ${PROJECT_IS_TOP_LEVEL})
 option(ATMOLUT_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(ATMOLUT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(ATMOLUT_WITH_EXR "Build atmolut::exr (OpenEXR file I/O)" ON)
