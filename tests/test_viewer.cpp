@@ -29,7 +29,8 @@ bool ground(const viewer::LinearImage& image, int x, int y) {
 
 // p99 of the radiance error (accuracy.h's radiance_error: the largest channel, floored at 1e-3
 // of the channel's p90 over the image): measured p99 6e-6 to 8.5e-5 on llvmpipe over the presets
-// (max 2.9e-4, from space); the bound, the 0.5 %, leaves room for a GPU's coarser filtering.
+// (max 2.9e-4, from space); bounded just above that, at p99 2e-4 and max 1e-3 (a GPU with 8-bit
+// filter weights would need the 0.5 %, or ATMO_MANUAL_FILTER).
 void check_parity(const LutSet& luts, const std::string& name) {
   viewer::SceneRenderer renderer(luts);
   const ViewPreset view = view_preset(name, luts.params());
@@ -49,7 +50,8 @@ void check_parity(const LutSet& luts, const std::string& name) {
               "classified apart\n",
               name.c_str(), kWidth, kHeight, ground_pixels, e.radiance.p50, e.radiance.p99, e.radiance.max, mismatched);
   EXPECT_EQ(e.radiance.non_finite, 0u) << name;
-  EXPECT_LE(e.radiance.p99, 5e-3) << name;
+  EXPECT_LE(e.radiance.p99, 2e-4) << name;
+  EXPECT_LE(e.radiance.max, 1e-3) << name;
   EXPECT_LE(mismatched, kWidth * kHeight / 200) << name;
   gl::check_gl_error("the viewer parity test");
 }
