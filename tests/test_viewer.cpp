@@ -111,5 +111,64 @@ TEST(Viewer, PicturesArePlausible) {
   gl::check_gl_error("the viewer plausibility test");
 }
 
+// The drift fix: the horizon and the limb where geometry puts them, within a pixel, from a camera
+// 1 m and 10 km above the ground (the ground's first row against the horizon's dip) and 1e8 m
+// from the centre (the atmosphere's edge along the middle row against asin(R_t / d)). Square
+// frames; a pixel is on the ground or in the air by its centre's ray.
+TEST(Viewer, HorizonAndLimbWhereGeometryPutsThem) {
+  test_context();
+  const LutSet luts = bake(preset("earth"));
+  const AtmosphereParams& p = luts.params();
+  viewer::SceneRenderer renderer(luts);
+  constexpr int kSize = 129;
+  const double deg = std::acos(-1.0) / 180.0;
+  // The first pixel (row from the top, or column from the left) whose centre's ray makes an
+  // angle below `angle` with the axis, counted towards the top or the left: pixel i's ray makes
+  // atan((1 - 2 (i + 0.5) / n) tan(fov / 2)).
+  const auto first_inside = [&](double angle, double fov) {
+    for (int i = 0; i < kSize; ++i)
+      if (std::atan((1.0 - 2.0 * (i + 0.5) / kSize) * std::tan(0.5 * fov)) < angle) return i;
+    return kSize;
+  };
+  for (double altitude : {1.0, 1e4}) {
+    const double r = p.bottom_radius + altitude, dip = std::acos(p.bottom_radius / r);
+    ViewPreset view;
+    view.name = "horizon";
+    view.position = glm::dvec3(0.0, 0.0, r);
+    view.forward = glm::dvec3(1.0, 0.0, 0.0);
+    view.up = glm::dvec3(0.0, 0.0, 1.0);
+    // The dip spans 20 pixels: a pixel is a twentieth of it.
+    view.vertical_fov_deg = dip * kSize / 20.0 / deg;
+    view.sun_zenith_deg = 45.0;
+    const viewer::LinearImage image = renderer.render(view, kSize, kSize);
+    int first_ground = kSize;
+    for (int y = 0; y < kSize && first_ground == kSize; ++y)
+      if (ground(image, kSize / 2, y)) first_ground = y;
+    const int predicted = first_inside(-dip, view.vertical_fov_deg * deg);
+    std::printf("horizon from %.0f m: first ground row %d, geometry %d (of %d)\n", altitude, first_ground, predicted, kSize);
+    EXPECT_LE(std::abs(first_ground - predicted), 1) << altitude;
+  }
+  {
+    const double d = 1e8, limb = std::asin(p.top_radius / d);
+    ViewPreset view;
+    view.name = "far";
+    view.position = glm::dvec3(d, 0.0, 0.0);
+    view.forward = glm::dvec3(-1.0, 0.0, 0.0);
+    view.up = glm::dvec3(0.0, 0.0, 1.0);
+    view.vertical_fov_deg = 3.0 * limb / deg;  // the disc spans two thirds of the frame
+    view.sun_zenith_deg = 0.0;                 // the sun behind the camera: the whole disc lit
+    const viewer::LinearImage image = renderer.render(view, kSize, kSize);
+    int first_lit = kSize;
+    for (int x = 0; x < kSize && first_lit == kSize; ++x) {
+      const Rgb c = pixel(image, x, kSize / 2);
+      if (c.r + c.g + c.b > 0.0) first_lit = x;
+    }
+    const int predicted = first_inside(limb, view.vertical_fov_deg * deg);
+    std::printf("limb from %.0e m: first lit column %d, geometry %d (of %d)\n", d, first_lit, predicted, kSize);
+    EXPECT_LE(std::abs(first_lit - predicted), 1);
+  }
+  gl::check_gl_error("the viewer drift test");
+}
+
 }  // namespace
 }  // namespace atmolut
