@@ -170,5 +170,29 @@ TEST(Viewer, HorizonAndLimbWhereGeometryPutsThem) {
   gl::check_gl_error("the viewer drift test");
 }
 
+// The sky-view mode (a per-frame table, 192 x 108) against the C++ of every pixel on the presets
+// whose camera is in the atmosphere: the table's interpolation error.
+TEST(Viewer, SkyViewModeStaysCloseToThePerPixelFrame) {
+  test_context();
+  const LutSet luts = bake(preset("earth"));
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 192, 108);
+  for (const char* name : {"ground-noon", "sunset", "twilight", "flight-10km"}) {
+    const ViewPreset view = view_preset(name, luts.params());
+    const viewer::LinearImage image = renderer.render(view, kWidth, kHeight);
+    std::vector<RadianceTransmittance> got, want;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) {
+        got.push_back({pixel(image, x, y), Rgb(1.0)});
+        want.push_back({viewer::cpu_pixel(luts, view, kWidth, kHeight, x, y).radiance, Rgb(1.0)});
+      }
+    const RadianceErrors e = compare_radiance(got, want);
+    std::printf("viewer sky-view %s: radiance p50 %.2e p99 %.2e max %.2e\n", name, e.radiance.p50, e.radiance.p99,
+                e.radiance.max);
+    EXPECT_EQ(e.radiance.non_finite, 0u) << name;
+    EXPECT_LE(e.radiance.p99, 8e-3) << name;  // measured 1.6e-3 (noon) to 6.2e-3 (twilight)
+  }
+  gl::check_gl_error("the viewer sky-view test");
+}
+
 }  // namespace
 }  // namespace atmolut

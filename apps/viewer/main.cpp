@@ -21,17 +21,17 @@ using namespace atmolut;
 namespace {
 
 struct Options {
-  std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot;
+  std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
   double exposure = 10.0;
   int frames = 0;
 };
 
-void parse_size(const std::string& text, int& width, int& height) {
+void parse_size(const std::string& text, int& width, int& height, const char* option = "--size") {
   char x = 0;
   int used = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%n", &width, &x, &height, &used) != 3 || (x != 'x' && x != 'X') ||
       size_t(used) != text.size() || width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw Error("--size: expected WxH (1 to 16384 each), got \"" + text + "\"");
+    throw Error(std::string(option) + ": expected WxH (1 to 16384 each), got \"" + text + "\"");
 }
 
 // The atmosphere: a baked folder, a configuration, a preset, or the view's own (seed-scene's).
@@ -55,7 +55,9 @@ int run(const Options& o) {
   const LutSet luts = load_atmosphere(o);
   const ViewPreset view = view_preset(o.view, luts.params());
   const gl::GlContext context;
-  viewer::SceneRenderer renderer(luts);
+  int table_width = 0, table_height = 0;
+  if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height);
   const viewer::LinearImage image = renderer.render(view, width, height);
   viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, o.exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
@@ -85,6 +87,9 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "render headless to FILE and exit: .png tone-mapped, .exr linear");
   app.add_option("--exposure", o.exposure, "exposure before tone mapping (default 10)");
   app.add_option("--frames", o.frames, "then time this many frames and print ms per frame (median)");
+  app.add_option("--sky-view", o.sky_view,
+                 "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
+                 "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

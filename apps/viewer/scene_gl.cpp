@@ -1,6 +1,7 @@
 #include "scene_gl.h"
 
 #include <chrono>
+#include <memory>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -22,6 +23,7 @@ uniform vec3 viewer_up;
 uniform vec3 viewer_sun;
 uniform vec3 viewer_albedo;
 uniform float viewer_hit_pad;
+uniform sampler2D viewer_sky_rest, viewer_sky_mie;
 out vec4 viewer_color;
 
 // Distance to the ground sphere along the view, < 0 where it misses. Inside the atmosphere the
@@ -45,6 +47,15 @@ void main() {
   vec3 view = normalize(far_point.xyz / far_point.w - near_point.xyz / near_point.w);
   float h = max(viewer_altitude_m, 0.0f);
   float d = viewer_ground_distance(h, viewer_up, view);
+#ifdef VIEWER_SKY_VIEW
+  // The frame's sky-view table gives the light of the whole view, to the top or to the ground
+  // (a camera in the atmosphere); the transmittance per pixel.
+  vec3 radiance = atmo_sky_from_view_table(viewer_sky_rest, viewer_sky_mie, h, viewer_up, view, viewer_sun);
+  float r_c = atmo.bottom_radius + h;
+  float mu_c = atmo_clamp_cosine(dot(viewer_up, view));
+  vec3 transmittance = atmo_transmittance_along(r_c, h, mu_c, d >= 0.0f ? d : atmo_distance_to_top(r_c, h, mu_c),
+                                                d >= 0.0f);
+#else
   // One call site of the segment's radiance for the ground and the sky: a SIMD software
   // rasteriser runs both sides of a branch, so two (atmo_radiance_to_point on the ground,
   // atmo_sky_radiance in the sky) would cost twice. The bodies of those two functions: the
@@ -53,6 +64,7 @@ void main() {
   AtmoSegment seg = atmo_segment_from_vectors(h, viewer_up, view, viewer_sun, max_distance);
   vec3 transmittance;
   vec3 radiance = atmo_segment_radiance(seg, true, transmittance);
+#endif
   if (d >= 0.0f) {
     float r = atmo.bottom_radius + h;
     float mu_s = atmo_mu_s_at(r, dot(viewer_up, viewer_sun), dot(view, viewer_sun), d, atmo.bottom_radius);
@@ -67,27 +79,84 @@ void main() {
 }
 )";
 
+// The frame's sky-view table (atmolut_sky_view.glsl): texel (x, y) by the full evaluation.
+const char* kSkyViewMain = R"(
+uniform float viewer_altitude_m, viewer_mu_s;
+uniform ivec2 viewer_table_size;
+layout(location = 0) out vec4 viewer_rest;
+layout(location = 1) out vec4 viewer_mie;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 mie;
+  vec3 rest = atmo_sky_view_texel(p.x, p.y, viewer_table_size.x, viewer_table_size.y, viewer_altitude_m, viewer_mu_s,
+                                  true, mie);
+  viewer_rest = atmo_sky_view_encode(rest);
+  viewer_mie = atmo_sky_view_encode(mie);
+}
+)";
+
+constexpr int kSkyViewUnit = 14;  // the table's two texture units (the atmosphere's take 0 to 10)
+
 }  // namespace
 
-std::string scene_fragment_source(const ShaderData& data) {
-  return "#version 410 core\n" + data.defines + shader_library_source() + kSceneMain;
+std::string scene_fragment_source(const ShaderData& data, bool sky_view) {
+  return "#version 410 core\n" + data.defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") +
+         shader_library_source() + kSceneMain;
 }
 
-SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format)
+SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height)
     : luts_(&luts),
       data_(shader_data(luts)),
       atmosphere_(data_, format),
-      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_), "atmolut-viewer scene") {
+      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false), "atmolut-viewer scene") {
   glGenVertexArrays(1, &vertex_array_);
-  gl::check_gl_error("glGenVertexArrays");
+  if (sky_view_width > 0) {
+    sky_view_program_ = std::make_unique<gl::GlProgram>(gl::fullscreen_triangle_vertex_source(),
+                                                        scene_fragment_source(data_, true), "atmolut-viewer scene, sky view");
+    table_program_ = std::make_unique<gl::GlProgram>(
+        gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
+        "atmolut-viewer sky-view table");
+    table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 2);
+    for (int k = 0; k < 2; ++k) {
+      glActiveTexture(GL_TEXTURE0 + GLenum(kSkyViewUnit + k));
+      glBindTexture(GL_TEXTURE_2D, table_->texture(k));
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glActiveTexture(GL_TEXTURE0);
+  }
+  gl::check_gl_error("atmolut-viewer: setting up");
 }
 
 SceneRenderer::~SceneRenderer() { glDeleteVertexArrays(1, &vertex_array_); }
 
 void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
   const FrameInputs f = frame_inputs(view, luts_->params(), width, height);
-  const unsigned p = program_.id();
+  // The sky-view table serves a camera in the atmosphere; from space every pixel takes its own.
+  const bool sky_view = table_ && f.altitude_m <= luts_->params().thickness();
+  if (sky_view) {
+    GLint target = 0, viewport[4];
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    const unsigned t = table_program_->id();
+    atmosphere_.bind(t);
+    glUniform1f(glGetUniformLocation(t, "viewer_altitude_m"), float(f.altitude_m));
+    glUniform1f(glGetUniformLocation(t, "viewer_mu_s"), float(glm::dot(f.up, f.sun)));
+    glUniform2i(glGetUniformLocation(t, "viewer_table_size"), table_->width(), table_->height());
+    table_->bind();
+    glBindVertexArray(vertex_array_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  }
+  const unsigned p = sky_view ? sky_view_program_->id() : program_.id();
   atmosphere_.bind(p);
+  if (sky_view) {
+    glUniform1i(glGetUniformLocation(p, "viewer_sky_rest"), kSkyViewUnit);
+    glUniform1i(glGetUniformLocation(p, "viewer_sky_mie"), kSkyViewUnit + 1);
+  }
   const glm::mat4 inverse(f.inverse_view_projection);
   const auto v3 = [&](const char* name, const glm::dvec3& v) {
     glUniform3f(glGetUniformLocation(p, name), float(v.x), float(v.y), float(v.z));

@@ -2,6 +2,7 @@
 // atmolut-viewer's frame on GL 4.1 core: one full-screen fragment shader (the shared GLSL and
 // the scene's main) that ray-traces the ground sphere and samples the baked tables per pixel.
 // Needs a current GlContext from construction to destruction.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,10 +11,15 @@
 #include <atmolut/shader_data.h>
 #include <atmolut/views.h>
 
+namespace atmolut::gl::detail {
+class FloatTarget;
+}
+
 namespace atmolut::viewer {
 
-// "#version 410 core", the set's defines, shader_library_source() and the scene's main.
-std::string scene_fragment_source(const ShaderData& data);
+// "#version 410 core", the set's defines, shader_library_source() and the scene's main; with
+// sky_view, the main that reads the frame's sky-view table.
+std::string scene_fragment_source(const ShaderData& data, bool sky_view = false);
 
 // Linear radiance, RGBA floats, row 0 at the top; alpha 1 where the view hits the ground.
 struct LinearImage {
@@ -23,7 +29,11 @@ struct LinearImage {
 
 class SceneRenderer {
  public:
-  explicit SceneRenderer(const LutSet& luts, ShaderTextureFormat format = ShaderTextureFormat::float32);
+  // sky_view_width x sky_view_height > 0: a camera in the atmosphere takes each frame's light from
+  // a sky-view table of that size (atmolut_sky_view.glsl; 2 reads a pixel, about 1 % at 192 x 108),
+  // a camera in space the per-pixel evaluation.
+  explicit SceneRenderer(const LutSet& luts, ShaderTextureFormat format = ShaderTextureFormat::float32,
+                         int sky_view_width = 0, int sky_view_height = 0);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
@@ -39,6 +49,8 @@ class SceneRenderer {
   ShaderData data_;
   gl::GlAtmosphere atmosphere_;
   gl::GlProgram program_;
+  std::unique_ptr<gl::GlProgram> sky_view_program_, table_program_;
+  std::unique_ptr<gl::detail::FloatTarget> table_;
   unsigned vertex_array_ = 0;
 };
 
