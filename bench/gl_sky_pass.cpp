@@ -89,11 +89,8 @@ uniform ivec2 bench_table_size;
 layout(location = 0) out vec4 bench_rest;
 layout(location = 1) out vec4 bench_mie;
 void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy);
-  vec3 mie;
-  vec3 rest = atmo_sky_view_texel(p.x, p.y, bench_table_size.x, bench_table_size.y, bench_altitude_m, bench_mu_s, true, mie);
-  bench_rest = atmo_sky_view_encode(rest);
-  bench_mie = atmo_sky_view_encode(mie);
+  atmo_sky_view_texels(int(gl_FragCoord.x), int(gl_FragCoord.y), bench_table_size.x, bench_table_size.y,
+                       bench_altitude_m, bench_mu_s, true, bench_rest, bench_mie);
 }
 )";
 
@@ -293,14 +290,7 @@ int main(int argc, char** argv) {
         glUniform1f(glGetUniformLocation(table_program.id(), "bench_altitude_m"), float(altitude_m));
         glUniform1f(glGetUniformLocation(table_program.id(), "bench_mu_s"), float(cam.sun.z));
         glUniform2i(glGetUniformLocation(table_program.id(), "bench_table_size"), pass.table_width, pass.table_height);
-        for (int k = 0; k < 2; ++k) {
-          glActiveTexture(GL_TEXTURE0 + GLenum(kTableUnit + k));
-          glBindTexture(GL_TEXTURE_2D, table.texture(k));
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        }
+        table.bind_textures(kTableUnit);
         glUseProgram(program.id());
         glUniform1i(glGetUniformLocation(program.id(), "bench_sky_rest"), kTableUnit);
         glUniform1i(glGetUniformLocation(program.id(), "bench_sky_mie"), kTableUnit + 1);

@@ -96,4 +96,17 @@ std::vector<float> FloatTarget::read(int k) const {
   return texels;
 }
 
+void FloatTarget::bind_textures(int first_unit) const {
+  for (size_t k = 0; k < textures_.size(); ++k) {
+    glActiveTexture(GL_TEXTURE0 + GLenum(first_unit) + GLenum(k));
+    glBindTexture(GL_TEXTURE_2D, textures_[k]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  glActiveTexture(GL_TEXTURE0);
+  check_gl_error("binding a render target's textures");
+}
+
 }  // namespace atmolut::gl::detail

@@ -20,6 +20,9 @@ class FloatTarget {
   // Attachment k's texels, RGBA, row by row from the bottom (glReadPixels' order).
   std::vector<float> read(int k) const;
 
+  // Binds attachment k's texture to unit first_unit + k, for sampling in a later pass, with
+  // linear filtering and clamp to edge (unit 0 active again after).
+  void bind_textures(int first_unit) const;
   // Attachment k's texture (GL_TEXTURE_2D, RGBA32F, nearest filtering until the caller sets
   // other sampler state), e.g. to sample it in a later pass.
   unsigned texture(int k) const { return textures_[static_cast<std::size_t>(k)]; }

@@ -14,8 +14,9 @@ void main() {
   atmo_view(1.0, 0.5, 0.7, 0.3, -1.0, true, r, t);
   sum += r + atmo_transmittance_to_top(10.0, 0.2) + atmo_transmittance_to_sun(10.0, 0.1) + atmo_sun_irradiance(0.0, 0.3)
        + atmo_sky_irradiance(0.0, 0.3) + atmo_sky_from_view_table(sky_rest, sky_mie, 1.0, up, view, sun);
-  vec3 mie;
-  sum += atmo_sky_view_texel(3, 4, 192, 108, 1.0, 0.7, true, mie) + mie;
+  vec4 rest4, mie4;
+  atmo_sky_view_texels(3, 4, 192, 108, 1.0, 0.7, true, rest4, mie4);
+  sum += rest4.xyz + mie4.xyz;
   color = vec4(sum, 1.0);
 }
 ")

@@ -119,10 +119,9 @@ TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
       std::vector<float> rest(size_t(kW) * kH * 4), mie(rest.size());
       for (int y = 0; y < kH; ++y)
         for (int x = 0; x < kW; ++x) {
-          g::vec3 m;
-          const g::vec3 l = g::atmo_sky_view_texel(x, y, kW, kH, float(altitude), float(std::cos(sz)), true, m);
+          g::vec4 el, em;
+          g::atmo_sky_view_texels(x, y, kW, kH, float(altitude), float(std::cos(sz)), true, el, em);
           const size_t i = (size_t(y) * kW + x) * 4;
-          const g::vec4 el = g::atmo_sky_view_encode(l), em = g::atmo_sky_view_encode(m);
           for (int k = 0; k < 4; ++k) {
             rest[i + k] = el[k];
             mie[i + k] = em[k];

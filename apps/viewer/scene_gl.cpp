@@ -86,12 +86,8 @@ uniform ivec2 viewer_table_size;
 layout(location = 0) out vec4 viewer_rest;
 layout(location = 1) out vec4 viewer_mie;
 void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy);
-  vec3 mie;
-  vec3 rest = atmo_sky_view_texel(p.x, p.y, viewer_table_size.x, viewer_table_size.y, viewer_altitude_m, viewer_mu_s,
-                                  true, mie);
-  viewer_rest = atmo_sky_view_encode(rest);
-  viewer_mie = atmo_sky_view_encode(mie);
+  atmo_sky_view_texels(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x, viewer_table_size.y,
+                       viewer_altitude_m, viewer_mu_s, true, viewer_rest, viewer_mie);
 }
 )";
 
@@ -117,15 +113,7 @@ SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int
         gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
         "atmolut-viewer sky-view table");
     table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 2);
-    for (int k = 0; k < 2; ++k) {
-      glActiveTexture(GL_TEXTURE0 + GLenum(kSkyViewUnit + k));
-      glBindTexture(GL_TEXTURE_2D, table_->texture(k));
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    }
-    glActiveTexture(GL_TEXTURE0);
+    table_->bind_textures(kSkyViewUnit);
   }
   gl::check_gl_error("atmolut-viewer: setting up");
 }

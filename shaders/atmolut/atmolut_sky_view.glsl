@@ -74,6 +74,15 @@ vec3 atmo_sky_view_texel(int x, int y, int width, int height, float altitude_m, 
 // 1e-30.
 vec4 atmo_sky_view_encode(vec3 light) { return vec4(log(max(light, vec3(1.0e-30f))), 0.0f); }
 
+// Both textures' texel (x, y) as stored: what a pass drawing the table writes to its two
+// attachments.
+void atmo_sky_view_texels(int x, int y, int width, int height, float altitude_m, float mu_s, bool include_multiple,
+                          OUT(vec4) rest, OUT(vec4) mie) {
+  vec3 mie_light;
+  rest = atmo_sky_view_encode(atmo_sky_view_texel(x, y, width, height, altitude_m, mu_s, include_multiple, mie_light));
+  mie = atmo_sky_view_encode(mie_light);
+}
+
 // The sky pass: the radiance of a whole view from a camera at altitude h (zenith `up`, sun
 // `sun_dir`, unit vectors) from the frame's table of width x height texels (texture 0: the
 // light less order 1's Mie light, texture 1: that light phase-free).
