@@ -99,4 +99,23 @@ Rgb ScatteringPhase::at(const Columns& densities) const {
   return s;
 }
 
+Rgb sun_limb_darkening_exponent(const Rgb& wavelengths_nm) {
+  Rgb alpha;
+  for (int c = 0; c < 3; ++c) alpha[c] = std::max(0.0, -0.023 + 0.292 / (wavelengths_nm[c] * 1e-3));
+  return alpha;
+}
+
+Rgb sun_disk_radiance(const AtmosphereParams& params, double sin_view_sun, double cos_view_sun) {
+  const double sin_r = std::sin(params.sun_angular_radius);
+  const double rho = sin_view_sun / sin_r;  // the fraction of the disk's radius
+  if (!(cos_view_sun > 0.0) || !(rho < 1.0)) return Rgb(0.0);
+  const double mu_disk = std::sqrt(1.0 - rho * rho);
+  const Rgb alpha = sun_limb_darkening_exponent(params.wavelengths_nm);
+  Rgb radiance;
+  for (int c = 0; c < 3; ++c)
+    radiance[c] = params.solar_irradiance[c] * (alpha[c] + 2.0) / (2.0 * std::numbers::pi * sin_r * sin_r) *
+                  std::pow(mu_disk, alpha[c]);
+  return radiance;
+}
+
 }  // namespace atmolut

@@ -4,6 +4,7 @@
 
 #include "atmolut/error.h"
 #include "atmolut/geometry.h"
+#include "atmolut/physics.h"
 #include "phase_kernels.h"
 #include "ray_partition.h"
 
@@ -159,6 +160,7 @@ ShaderData shader_data(const LutSet& luts) {
   u.f("shell_h", horizon_distance(R_t, R_g));
   u.v3("solar_irradiance", p.solar_irradiance);
   u.f("sun_angular_radius", p.sun_angular_radius);
+  u.v3("sun_limb_darkening", sun_limb_darkening_exponent(p.wavelengths_nm));
 
   // The optical-depth table: its logs, a zero column as kLogZero.
   const OpticalDepthLut& od = luts.optical_depth();

@@ -13,7 +13,8 @@ void main() {
   vec3 sum = atmo_sky_radiance(1.0, up, view, sun, true, t) + atmo_radiance_to_point(1.0, up, view, 1e4, sun, false, t);
   atmo_view(1.0, 0.5, 0.7, 0.3, -1.0, true, r, t);
   sum += r + atmo_transmittance_to_top(10.0, 0.2) + atmo_transmittance_to_sun(10.0, 0.1) + atmo_sun_irradiance(0.0, 0.3)
-       + atmo_sky_irradiance(0.0, 0.3) + atmo_sky_from_view_table(sky_rest, sky_mie, 1.0, up, view, sun);
+       + atmo_sky_irradiance(0.0, 0.3) + atmo_sky_from_view_table(sky_rest, sky_mie, 1.0, up, view, sun)
+       + atmo_sun_disk_radiance(view, sun);
   vec4 rest4, mie4;
   atmo_sky_view_texels(3, 4, 192, 108, 1.0, 0.7, true, rest4, mie4);
   sum += rest4.xyz + mie4.xyz;
@@ -33,3 +34,23 @@ foreach(variant IN ITEMS plain manual_filter)
   endif()
   message("glslangValidator accepts ${out}")
 endforeach()
+
+# The apps' display rule (apps/common/display.glsl), which the viewer's window compiles.
+if(DISPLAY_GLSL)
+  file(READ ${DISPLAY_GLSL} display)
+  set(out ${OUT_DIR}/display.frag)
+  file(WRITE ${out} "#version 410 core\n${display}out vec4 color;
+uniform sampler2D linear_image;
+uniform float exposure;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 rgb = texelFetch(linear_image, p, 0).xyz;
+  color = vec4(display_code(rgb, exposure, p.x, p.y) / 255.0, 1.0);
+}
+")
+  execute_process(COMMAND ${VALIDATOR} -S frag ${out} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "glslangValidator rejects ${out}:\n${stdout}${stderr}")
+  endif()
+  message("glslangValidator accepts ${out}")
+endif()

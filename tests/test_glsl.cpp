@@ -153,5 +153,35 @@ TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
     }
 }
 
+// atmo_sun_disk_radiance against sun_disk_radiance (physics.h) across the disk and just off it,
+// the view built as the viewer builds it (unit vectors in float, the sine from their cross
+// product).
+TEST(GlslSunDisk, SameRadianceAsTheLibrary) {
+  const GlslCase c{"earth", preset("earth")};
+  ASSERT_EQ(g::bind(shader_data(baked(c))), "");
+  const AtmosphereParams& p = c.params;
+  const glm::dvec3 sun = glm::normalize(glm::dvec3(0.3, -0.2, 0.9));
+  const glm::dvec3 across = glm::normalize(glm::cross(sun, glm::dvec3(0.0, 0.0, 1.0)));
+  const Rgb centre = sun_disk_radiance(p, 0.0, 1.0);
+  double worst = 0.0;
+  // Fractions of the disk's radius, kept 0.5 % clear of the limb: within float's rounding of the
+  // limb (2e-5 of the radius) mu_disk^alpha has an infinite slope, and either answer is right.
+  for (int k = 0; k <= 400; ++k) {
+    const double rho = 1.2 * k / 400.0;
+    if (std::abs(rho - 1.0) < 0.005) continue;
+    const double angle = std::asin(rho * std::sin(p.sun_angular_radius));
+    const glm::dvec3 view = std::cos(angle) * sun + std::sin(angle) * across;
+    const g::vec3 got = g::atmo_sun_disk_radiance(g::vec3(view), g::vec3(sun));
+    const Rgb want = sun_disk_radiance(p, glm::length(glm::cross(view, sun)), glm::dot(view, sun));
+    for (int ch = 0; ch < 3; ++ch) {
+      EXPECT_EQ(want[ch] == 0.0, rho > 1.0);
+      worst = std::max(worst, std::abs(double(got[ch]) - want[ch]) / centre[ch]);
+    }
+  }
+  std::printf("sun disk: largest GLSL - C++ difference %.2e of the centre's radiance\n", worst);
+  EXPECT_LE(worst, 2e-3);
+}
+
+
 }  // namespace
 }  // namespace atmolut

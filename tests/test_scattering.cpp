@@ -11,6 +11,7 @@
 
 #include <atmolut/accuracy.h>
 #include <atmolut/lut_set.h>
+#include <atmolut/physics.h>
 #include <atmolut/reference.h>
 
 #include "hard_cases.h"
@@ -50,6 +51,31 @@ struct SingleBound {
 };
 // GetParam() as the preset, not as raw bytes.
 void PrintTo(const SingleBound& b, std::ostream* os) { *os << b.name; }
+
+// The limb-darkened sun disk: its integral over the disk's solid angle (2 pi sin(theta) dtheta,
+// midpoint rule in double, 20000 rings) is the solar irradiance, and its centre-to-limb profile
+// is Hestroffer and Magnan's mu^alpha (at 550 nm alpha = -0.023 + 0.292 / 0.55 = 0.508).
+TEST(SunDisk, IntegratesToTheSolarIrradianceWithThePowerLawProfile) {
+  const AtmosphereParams p = preset("earth");
+  const int rings = 20000;
+  const double r_sun = p.sun_angular_radius;
+  Rgb sum(0.0);
+  for (int i = 0; i < rings; ++i) {
+    const double theta = (i + 0.5) / rings * r_sun;
+    sum += sun_disk_radiance(p, std::sin(theta), std::cos(theta)) * (2.0 * std::numbers::pi * std::sin(theta) * r_sun / rings);
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] / p.solar_irradiance[c], 1.0, 1e-4) << "channel " << c;
+  const Rgb alpha = sun_limb_darkening_exponent(p.wavelengths_nm);
+  EXPECT_NEAR(alpha[1], 0.5079, 1e-4);
+  EXPECT_GT(alpha[2], alpha[1]);  // the blue limb darker
+  EXPECT_GT(alpha[1], alpha[0]);
+  // At mu_disk = 0.6 (sin of the offset 0.8 of the disk's radius): 0.6^alpha of the centre.
+  const Rgb centre = sun_disk_radiance(p, 0.0, 1.0);
+  const Rgb at = sun_disk_radiance(p, 0.8 * std::sin(r_sun), std::sqrt(1.0 - std::pow(0.8 * std::sin(r_sun), 2)));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at[c] / centre[c], std::pow(0.6, alpha[c]), 1e-12);
+  EXPECT_EQ(sun_disk_radiance(p, 1.0001 * std::sin(r_sun), 0.9999).x, 0.0);
+  EXPECT_EQ(sun_disk_radiance(p, 0.0, -1.0).x, 0.0);  // the point opposite the sun
+}
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <atmolut/accuracy.h>
 #include <atmolut/atmolut.h>
 #include <atmolut/gl.h>
+#include <atmolut/physics.h>
 
 #include "gl_test_context.h"
 #include "scene.h"
@@ -192,6 +193,64 @@ TEST(Viewer, SkyViewModeStaysCloseToThePerPixelFrame) {
     EXPECT_LE(e.radiance.p99, 8e-3) << name;  // measured 1.6e-3 (noon) to 6.2e-3 (twilight)
   }
   gl::check_gl_error("the viewer sky-view test");
+}
+
+// The sun's disk, looked at through a 1.6 degree frame from the ground (sun 60 degrees from the
+// zenith: 33 pixels across): each pixel against the C++, the disk's light (the frame less the
+// sky, over each pixel's solid angle) the solar irradiance times the transmittance towards the
+// sun, and Hestroffer and Magnan's limb darkening across it.
+TEST(Viewer, SunDiskIsTheLimbDarkenedSunThroughTheAir) {
+  test_context();
+  const LutSet luts = bake(preset("earth"));
+  const AtmosphereParams& p = luts.params();
+  const double deg = std::acos(-1.0) / 180.0, elevation = 30.0 * deg;
+  ViewPreset view;
+  view.name = "sun-disk";
+  view.position = glm::dvec3(0.0, 0.0, p.bottom_radius + 2.0);
+  view.forward = glm::dvec3(std::cos(elevation), 0.0, std::sin(elevation));
+  view.up = glm::dvec3(-std::sin(elevation), 0.0, std::cos(elevation));
+  view.vertical_fov_deg = 1.6;
+  view.sun_zenith_deg = 60.0;
+  view.sun_azimuth_deg = 0.0;
+  constexpr int kSize = 96;
+  viewer::SceneRenderer renderer(luts);
+  const viewer::LinearImage image = renderer.render(view, kSize, kSize);
+  std::vector<RadianceTransmittance> got, want;
+  Rgb disk_light(0.0);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      got.push_back({pixel(image, x, y), Rgb(1.0)});
+      want.push_back({viewer::cpu_pixel(luts, view, kSize, kSize, x, y).radiance, Rgb(1.0)});
+      // A pixel's solid angle: the frame's tangent-plane area over (1 + x^2 + y^2)^(3/2).
+      const double t = std::tan(0.5 * view.vertical_fov_deg * deg), step = 2.0 * t / kSize;
+      const double u = (x + 0.5) * step - t, v = t - (y + 0.5) * step;
+      const double solid_angle = step * step / std::pow(1.0 + u * u + v * v, 1.5);
+      disk_light += (pixel(image, x, y) - luts.sky(pixel_ray(view, kSize, kSize, x, y)).radiance) * solid_angle;
+    }
+  const RadianceErrors e = compare_radiance(got, want);
+  EXPECT_EQ(e.radiance.non_finite, 0u);
+  EXPECT_LE(e.radiance.p99, 2e-4);
+  EXPECT_LE(e.radiance.max, 1e-3);
+  const ViewRay centre_ray = pixel_ray(view, kSize, kSize, kSize / 2 - 0.5, kSize / 2 - 0.5);
+  const Rgb t_sun = luts.sky(centre_ray).transmittance;
+  const Rgb ratio = disk_light / (p.solar_irradiance * t_sun);
+  std::printf("sun disk: radiance p99 %.2e max %.2e; its light over E T: %.4f %.4f %.4f\n", e.radiance.p99,
+              e.radiance.max, ratio.r, ratio.g, ratio.b);
+  // Pixel centres sample the limb: about 1 % at 33 pixels across.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ratio[c], 1.0, 0.02) << "channel " << c;
+  // The limb darker than the centre, and bluer light darker at the limb: 12 pixels from the
+  // centre, 0.73 of the disk's radius (the air's transmittance across the disk changes by < 1 %).
+  const Rgb middle = pixel(image, kSize / 2, kSize / 2), off = pixel(image, kSize / 2 + 12, kSize / 2);
+  const auto mu_disk = [&](int x, int y) {
+    const ViewRay ray = pixel_ray(view, kSize, kSize, x, y);
+    const double rho = glm::length(glm::cross(ray.direction, ray.sun_direction)) / std::sin(p.sun_angular_radius);
+    return std::sqrt(1.0 - rho * rho);
+  };
+  const double mu_ratio = mu_disk(kSize / 2 + 12, kSize / 2) / mu_disk(kSize / 2, kSize / 2);
+  const Rgb alpha = sun_limb_darkening_exponent(p.wavelengths_nm);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(off[c] / middle[c], std::pow(mu_ratio, alpha[c]), 0.01) << "channel " << c;
+  EXPECT_LT(off.b / middle.b, off.r / middle.r);
+  gl::check_gl_error("the viewer sun-disk test");
 }
 
 }  // namespace

@@ -52,8 +52,9 @@ void run_render(const AtmosphereParams& params_in, const std::optional<std::stri
       // The LUTs (all baked orders) when the set has them; else a single-scattering ray-march.
       const RadianceTransmittance result =
           luts.scattering() ? luts.radiance_along(seg) : raymarch_single_scattering(luts, seg, o.in_scatter_samples);
-      for (int c = 0; c < 3; ++c)
-        pixels[(size_t(y) * n + x) * 3 + c] = to_display(result.radiance[c] / p.solar_irradiance[c], o.exposure);
+      const Rgb over_sun = result.radiance / p.solar_irradiance;
+      const auto code = to_display(over_sun[0], over_sun[1], over_sun[2], o.exposure, x, y);
+      std::copy(code.begin(), code.end(), pixels.begin() + std::ptrdiff_t((size_t(y) * n + x) * 3));
     }
   };
   const unsigned threads = o.threads > 0 ? unsigned(o.threads) : std::max(1u, std::thread::hardware_concurrency());

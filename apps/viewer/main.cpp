@@ -3,7 +3,9 @@
 // exits (the window, the UI and the scene's objects come later).
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -22,7 +24,7 @@ namespace {
 
 struct Options {
   std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
-  double exposure = 10.0;
+  std::string exposure = "10";
   int frames = 0;
 };
 
@@ -32,6 +34,21 @@ void parse_size(const std::string& text, int& width, int& height, const char* op
   if (std::sscanf(text.c_str(), "%d%c%d%n", &width, &x, &height, &used) != 3 || (x != 'x' && x != 'X') ||
       size_t(used) != text.size() || width < 1 || height < 1 || width > 16384 || height > 16384)
     throw Error(std::string(option) + ": expected WxH (1 to 16384 each), got \"" + text + "\"");
+}
+
+// --exposure: a number > 0, or "auto" (none: display.h's automatic exposure).
+std::optional<double> parse_exposure(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  size_t used = 0;
+  double e = 0.0;
+  try {
+    e = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(e > 0.0) || !std::isfinite(e))
+    throw Error("--exposure: expected a finite number > 0 or \"auto\", got \"" + text + "\"");
+  return e;
 }
 
 // The atmosphere: a baked folder, a configuration, a preset, or the view's own (seed-scene's).
@@ -47,6 +64,7 @@ int run(const Options& o) {
   int width = 0, height = 0;
   parse_size(o.size, width, height);
   view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
+  const std::optional<double> exposure = parse_exposure(o.exposure);
   if (o.screenshot.empty()) {
     std::fprintf(stderr, "atmolut-viewer: the window mode is not built yet; --screenshot FILE renders headless\n");
     return 2;
@@ -59,7 +77,7 @@ int run(const Options& o) {
   if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
   viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height);
   const viewer::LinearImage image = renderer.render(view, width, height);
-  viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, o.exposure);
+  viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
             << ", on " << context.renderer() << ")\n";
   if (o.frames > 0) {
@@ -85,7 +103,8 @@ int main(int argc, char** argv) {
                                    "flight-10km, orbit-400km, space, seed-scene");
   app.add_option("--size", o.size, "image size WxH (default 1280x720)");
   app.add_option("--screenshot", o.screenshot, "render headless to FILE and exit: .png tone-mapped, .exr linear");
-  app.add_option("--exposure", o.exposure, "exposure before tone mapping (default 10)");
+  app.add_option("--exposure", o.exposure,
+                 "exposure before tone mapping: a number (default 10) or auto (key 0.5 over the log-average luminance)");
   app.add_option("--frames", o.frames, "then time this many frames and print ms per frame (median)");
   app.add_option("--sky-view", o.sky_view,
                  "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "

@@ -41,15 +41,9 @@ double ground_distance(const glm::dvec3& position, const glm::dvec3& direction, 
 // ground, altitude 0, mu_s there) over pi.
 Rgb ground_radiance(const LutSet& luts, double mu_s);
 
-// The sun's disk along a sky view: solar_irradiance / (pi alpha^2) times the view's
-// transmittance where the view is within the sun's angular radius alpha of the sun; a uniform
-// disk.
-Rgb sun_disk_radiance(const AtmosphereParams& params, const glm::dvec3& view, const glm::dvec3& sun,
-                      const Rgb& transmittance);
-
 // One pixel in C++: the ground (its shading through the aerial perspective to it, L = T surface
 // + in-scatter, luts.sky with max_distance the padded hit distance) or the sky (luts.sky) with
-// the sun's disk.
+// the sun's disk (sun_disk_radiance in physics.h times the view's transmittance).
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py);
 
 }  // namespace atmolut::viewer

@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include <atmolut/geometry.h>
+#include <atmolut/physics.h>
 
 #include "scene.h"
 
@@ -34,13 +35,6 @@ Rgb ground_radiance(const LutSet& luts, double mu_s) {
   return p.ground_albedo * irradiance / std::numbers::pi;
 }
 
-Rgb sun_disk_radiance(const AtmosphereParams& params, const glm::dvec3& view, const glm::dvec3& sun,
-                      const Rgb& transmittance) {
-  const double alpha = params.sun_angular_radius;
-  if (glm::dot(view, sun) <= std::cos(alpha)) return Rgb(0.0);
-  return params.solar_irradiance / (std::numbers::pi * alpha * alpha) * transmittance;
-}
-
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py) {
   const AtmosphereParams& p = luts.params();
   ViewRay ray = pixel_ray(view, width, height, px, py);
@@ -55,7 +49,9 @@ ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int 
     pixel.radiance = aerial.transmittance * surface + aerial.radiance;
   } else {
     const RadianceTransmittance sky = luts.sky(ray);
-    pixel.radiance = sky.radiance + sun_disk_radiance(p, ray.direction, ray.sun_direction, sky.transmittance);
+    const double sin_view_sun = glm::length(glm::cross(ray.direction, ray.sun_direction));
+    pixel.radiance = sky.radiance + sky.transmittance * sun_disk_radiance(p, sin_view_sun,
+                                                                          glm::dot(ray.direction, ray.sun_direction));
   }
   return pixel;
 }

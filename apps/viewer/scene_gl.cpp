@@ -71,9 +71,7 @@ void main() {
     vec3 surface = viewer_albedo * (atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s)) / ATMO_PI;
     radiance += transmittance * surface;
   } else {
-    float alpha = atmo.sun_angular_radius;
-    if (dot(view, viewer_sun) > cos(alpha))
-      radiance += atmo.solar_irradiance / (ATMO_PI * alpha * alpha) * transmittance;
+    radiance += transmittance * atmo_sun_disk_radiance(view, viewer_sun);
   }
   viewer_color = vec4(radiance, d >= 0.0f ? 1.0f : 0.0f);
 }

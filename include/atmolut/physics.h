@@ -87,6 +87,20 @@ inline Rgb exp_neg(const Rgb& optical_depth) {
   return t;
 }
 
+// The sun's limb darkening, Hestroffer and Magnan 1998 (A&A 333, 338): the disk's radiance at
+// mu_disk (the cosine of the emergent angle on the sun, 1 at the disk's centre, 0 at its limb)
+// is I(1) mu_disk^alpha, with alpha = -0.023 + 0.292 / lambda (lambda in micrometres, their
+// fit over 0.4 to 1.5 um). Per channel, from the wavelengths.
+Rgb sun_limb_darkening_exponent(const Rgb& wavelengths_nm);
+
+// Radiance of the sun's disk before the atmosphere, along a view whose angle from the sun's
+// centre has sine sin_view_sun (the cross product's length: exact in float at these angles) and
+// cosine cos_view_sun; 0 off the disk. The limb-darkened disk is normalized so that its
+// integral over the disk's solid angle is the solar irradiance: I(1) = E (alpha + 2) /
+// (2 pi sin^2 r_sun) (the disk taken flat; off by under (r_sun)^2 / 4, 5e-6 for the sun). The
+// same rule is atmo_sun_disk_radiance in the shared GLSL.
+Rgb sun_disk_radiance(const AtmosphereParams& params, double sin_view_sun, double cos_view_sun);
+
 // Extinction coefficients per component, taken once from the parameters (0 where unmodelled).
 struct Extinction {
   std::array<Rgb, kComponentCount> per_component{};

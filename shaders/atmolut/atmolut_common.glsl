@@ -50,6 +50,7 @@ struct AtmosphereParameters {
   float shell_h;                     // sqrt(top^2 - bottom^2): the top's horizon seen from the ground (m)
   vec3 solar_irradiance;
   float sun_angular_radius;          // rad
+  vec3 sun_limb_darkening;           // the limb-darkening law's exponent per channel
   // The optical-depth table: log columns per channel (its components), their extinction.
   int od_mu, od_r, od_channels;
   vec3 channel_extinction[4];        // per metre at peak density

@@ -68,6 +68,7 @@ inline Fields atmo_fields() {
   fl.f("shell_h", &a.shell_h);
   fl.f("solar_irradiance", &a.solar_irradiance.x, 3);
   fl.f("sun_angular_radius", &a.sun_angular_radius);
+  fl.f("sun_limb_darkening", &a.sun_limb_darkening.x, 3);
   fl.i("od_mu", &a.od_mu);
   fl.i("od_r", &a.od_r);
   fl.i("od_channels", &a.od_channels);
