@@ -14,10 +14,12 @@ void main() {
   atmo_view(1.0, 0.5, 0.7, 0.3, -1.0, true, r, t);
   sum += r + atmo_transmittance_to_top(10.0, 0.2) + atmo_transmittance_to_sun(10.0, 0.1) + atmo_sun_irradiance(0.0, 0.3)
        + atmo_sky_irradiance(0.0, 0.3) + atmo_sky_from_view_table(sky_rest, sky_mie, 1.0, up, view, sun)
-       + atmo_sun_disk_radiance(view, sun);
+       + atmo_sun_disk_radiance(view, sun) + atmo_transmittance_from_view_table(sky_rest, 1.0, up, view)
+       + atmo_irradiance_from_table(sky_mie, 1e4, 1.0, 0.3);
   vec4 rest4, mie4;
   atmo_sky_view_texels(3, 4, 192, 108, 1.0, 0.7, true, rest4, mie4);
-  sum += rest4.xyz + mie4.xyz;
+  sum += rest4.xyz + mie4.xyz + atmo_sky_view_transmittance_texel(4, 108, 1.0).xyz
+       + atmo_irradiance_table_texel(3, 4, 512, 16, 1e4).xyz;
   color = vec4(sum, 1.0);
 }
 ")

@@ -116,35 +116,45 @@ TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
   for (double altitude : {1.0, 10000.0, 59000.0})
     for (double sun_zenith_deg : {30.0, 80.0}) {
       const double sz = sun_zenith_deg * std::acos(-1.0) / 180.0;
-      std::vector<float> rest(size_t(kW) * kH * 4), mie(rest.size());
+      std::vector<float> rest(size_t(kW) * kH * 4), mie(rest.size()), trans(rest.size());
       for (int y = 0; y < kH; ++y)
         for (int x = 0; x < kW; ++x) {
           g::vec4 el, em;
           g::atmo_sky_view_texels(x, y, kW, kH, float(altitude), float(std::cos(sz)), true, el, em);
+          const g::vec4 et = g::atmo_sky_view_transmittance_texel(y, kH, float(altitude));
           const size_t i = (size_t(y) * kW + x) * 4;
           for (int k = 0; k < 4; ++k) {
             rest[i + k] = el[k];
             mie[i + k] = em[k];
+            trans[i + k] = et[k];
           }
         }
-      g::sampler2D t_rest, t_mie;
+      g::sampler2D t_rest, t_mie, t_trans;
       t_rest.texels = rest.data();
       t_mie.texels = mie.data();
-      t_rest.width = t_mie.width = kW;
-      t_rest.height = t_mie.height = kH;
+      t_trans.texels = trans.data();
+      t_rest.width = t_mie.width = t_trans.width = kW;
+      t_rest.height = t_mie.height = t_trans.height = kH;
       const g::vec3 up(0.0f, 0.0f, 1.0f), sun(float(std::sin(sz)), 0.0f, float(std::cos(sz)));
       std::vector<RadianceTransmittance> got, want;
       for (int i = 0; i < 2000; ++i) {
         const double z = std::acos(1.0 - 2.0 * u(rng)), a = 2.0 * std::acos(-1.0) * u(rng);
         const g::vec3 view(float(std::sin(z) * std::cos(a)), float(std::sin(z) * std::sin(a)), float(std::cos(z)));
         g::vec3 t;
-        want.push_back({to_rgb(g::atmo_sky_radiance(float(altitude), up, view, sun, true, t)), Rgb(1.0)});
-        got.push_back({to_rgb(g::atmo_sky_from_view_table(t_rest, t_mie, float(altitude), up, view, sun)), Rgb(1.0)});
+        want.push_back({to_rgb(g::atmo_sky_radiance(float(altitude), up, view, sun, true, t)), to_rgb(t)});
+        got.push_back({to_rgb(g::atmo_sky_from_view_table(t_rest, t_mie, float(altitude), up, view, sun)),
+                       to_rgb(g::atmo_transmittance_from_view_table(t_trans, float(altitude), up, view))});
       }
       const RadianceErrors e = compare_radiance(got, want);
-      std::printf("sky view %dx%d, camera %.0f m, sun %.0f deg: radiance p50 %.2e p99 %.2e max %.2e\n", kW, kH, altitude,
-                  sun_zenith_deg, e.radiance.p50, e.radiance.p99, e.radiance.max);
+      std::printf("sky view %dx%d, camera %.0f m, sun %.0f deg: radiance p50 %.2e p99 %.2e max %.2e; transmittance "
+                  "p99 %.2e max %.2e\n",
+                  kW, kH, altitude, sun_zenith_deg, e.radiance.p50, e.radiance.p99, e.radiance.max, e.transmittance.p99,
+                  e.transmittance.max);
       EXPECT_EQ(e.radiance.non_finite, 0u);
+      EXPECT_EQ(e.transmittance.non_finite, 0u);
+      // Measured p99 7.9e-3 from the ground, 2.1e-2 to 4.3e-2 at 10 km and near the top (ground
+      // views just below the horizon, transmittance 1e-3 and less).
+      EXPECT_LE(e.transmittance.p99, altitude < 100.0 ? 1e-2 : 5e-2);
       // Measured: in the air p99 3e-3 to 6e-3, max 2.6e-2; 1 km below the top, where the limb's
       // bright band is a few rows wide, p99 3.1e-2, max 4.7e-2.
       const bool near_top = altitude > 0.5 * c.params.thickness();
@@ -153,12 +163,57 @@ TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
     }
 }
 
+// The surface irradiance table (512 x 16 texels over 0 to 10 km) against atmo_sun_irradiance +
+// atmo_sky_irradiance at random altitudes and sun cosines, 20 % of them within 0.05 of the
+// horizon: its interpolation error, relative to the noon ground's irradiance (the scale an
+// exposure sets; twilight's light is a 1e-3 of it and its own relative error is larger).
+TEST(GlslIrradianceTable, MatchesTheIrradianceItInterpolates) {
+  const GlslCase c{"earth", preset("earth")};
+  const ShaderData data = shader_data(baked(c));  // the emulation reads its texels
+  ASSERT_EQ(g::bind(data), "");
+  constexpr int kW = 512, kH = 16;
+  constexpr float kTop = 10000.0f;
+  std::vector<float> table(size_t(kW) * kH * 4);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const g::vec4 e = g::atmo_irradiance_table_texel(x, y, kW, kH, kTop);
+      for (int k = 0; k < 4; ++k) table[(size_t(y) * kW + x) * 4 + k] = e[k];
+    }
+  g::sampler2D t;
+  t.texels = table.data();
+  t.width = kW;
+  t.height = kH;
+  const auto direct = [](float h, float mu_s) { return g::atmo_sun_irradiance(h, mu_s) + g::atmo_sky_irradiance(h, mu_s); };
+  const g::vec3 noon = direct(0.0f, 1.0f);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> errors;
+  for (int i = 0; i < 5000; ++i) {
+    const float h = i % 4 == 0 ? 0.0f : float(kTop * u(rng));
+    const float mu_s = i % 5 == 0 ? float(0.1 * u(rng) - 0.05) : float(-0.3 + 1.3 * u(rng));
+    const g::vec3 got = g::atmo_irradiance_from_table(t, kTop, h, mu_s), want = direct(h, mu_s);
+    double e = 0.0;
+    for (int ch = 0; ch < 3; ++ch) {
+      ASSERT_TRUE(std::isfinite(got[ch]));
+      e = std::max(e, std::abs(double(got[ch]) - want[ch]) / noon[ch]);
+    }
+    errors.push_back(e);
+  }
+  std::sort(errors.begin(), errors.end());
+  const double p99 = errors[errors.size() * 99 / 100], max = errors.back();
+  std::printf("irradiance table %dx%d: error / noon's p50 %.2e p99 %.2e max %.2e\n", kW, kH, errors[errors.size() / 2],
+              p99, max);
+  EXPECT_LE(p99, 1e-3);  // measured 3.2e-4
+  EXPECT_LE(max, 2e-3);  // measured 4.7e-4
+}
+
 // atmo_sun_disk_radiance against sun_disk_radiance (physics.h) across the disk and just off it,
 // the view built as the viewer builds it (unit vectors in float, the sine from their cross
 // product).
 TEST(GlslSunDisk, SameRadianceAsTheLibrary) {
   const GlslCase c{"earth", preset("earth")};
-  ASSERT_EQ(g::bind(shader_data(baked(c))), "");
+  const ShaderData data = shader_data(baked(c));
+  ASSERT_EQ(g::bind(data), "");
   const AtmosphereParams& p = c.params;
   const glm::dvec3 sun = glm::normalize(glm::dvec3(0.3, -0.2, 0.9));
   const glm::dvec3 across = glm::normalize(glm::cross(sun, glm::dvec3(0.0, 0.0, 1.0)));

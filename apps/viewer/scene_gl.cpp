@@ -23,7 +23,8 @@ uniform vec3 viewer_up;
 uniform vec3 viewer_sun;
 uniform vec3 viewer_albedo;
 uniform float viewer_hit_pad;
-uniform sampler2D viewer_sky_rest, viewer_sky_mie;
+uniform sampler2D viewer_sky_rest, viewer_sky_mie, viewer_sky_transmittance, viewer_irradiance;
+uniform float viewer_irradiance_top_m;
 out vec4 viewer_color;
 
 // Distance to the ground sphere along the view, < 0 where it misses. Inside the atmosphere the
@@ -48,13 +49,10 @@ void main() {
   float h = max(viewer_altitude_m, 0.0f);
   float d = viewer_ground_distance(h, viewer_up, view);
 #ifdef VIEWER_SKY_VIEW
-  // The frame's sky-view table gives the light of the whole view, to the top or to the ground
-  // (a camera in the atmosphere); the transmittance per pixel.
+  // The frame's sky-view table gives the light and the transmittance of the whole view, to the
+  // top or to the ground (a camera in the atmosphere).
   vec3 radiance = atmo_sky_from_view_table(viewer_sky_rest, viewer_sky_mie, h, viewer_up, view, viewer_sun);
-  float r_c = atmo.bottom_radius + h;
-  float mu_c = atmo_clamp_cosine(dot(viewer_up, view));
-  vec3 transmittance = atmo_transmittance_along(r_c, h, mu_c, d >= 0.0f ? d : atmo_distance_to_top(r_c, h, mu_c),
-                                                d >= 0.0f);
+  vec3 transmittance = atmo_transmittance_from_view_table(viewer_sky_transmittance, h, viewer_up, view);
 #else
   // One call site of the segment's radiance for the ground and the sky: a SIMD software
   // rasteriser runs both sides of a branch, so two (atmo_radiance_to_point on the ground,
@@ -68,7 +66,12 @@ void main() {
   if (d >= 0.0f) {
     float r = atmo.bottom_radius + h;
     float mu_s = atmo_mu_s_at(r, dot(viewer_up, viewer_sun), dot(view, viewer_sun), d, atmo.bottom_radius);
-    vec3 surface = viewer_albedo * (atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s)) / ATMO_PI;
+#ifdef VIEWER_SKY_VIEW
+    vec3 irradiance = atmo_irradiance_from_table(viewer_irradiance, viewer_irradiance_top_m, 0.0f, mu_s);
+#else
+    vec3 irradiance = atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s);
+#endif
+    vec3 surface = viewer_albedo * irradiance / ATMO_PI;
     radiance += transmittance * surface;
   } else {
     radiance += transmittance * atmo_sun_disk_radiance(view, viewer_sun);
@@ -83,13 +86,31 @@ uniform float viewer_altitude_m, viewer_mu_s;
 uniform ivec2 viewer_table_size;
 layout(location = 0) out vec4 viewer_rest;
 layout(location = 1) out vec4 viewer_mie;
+layout(location = 2) out vec4 viewer_transmittance;
 void main() {
   atmo_sky_view_texels(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x, viewer_table_size.y,
                        viewer_altitude_m, viewer_mu_s, true, viewer_rest, viewer_mie);
+  viewer_transmittance = atmo_sky_view_transmittance_texel(int(gl_FragCoord.y), viewer_table_size.y, viewer_altitude_m);
 }
 )";
 
-constexpr int kSkyViewUnit = 14;  // the table's two texture units (the atmosphere's take 0 to 10)
+// The set's surface irradiance table (atmolut_sky_view.glsl), drawn once.
+const char* kIrradianceMain = R"(
+uniform float viewer_irradiance_top_m;
+uniform ivec2 viewer_table_size;
+out vec4 viewer_irradiance;
+void main() {
+  viewer_irradiance = atmo_irradiance_table_texel(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x,
+                                                  viewer_table_size.y, viewer_irradiance_top_m);
+}
+)";
+
+// Texture units: the atmosphere's take 0 to 10, the sky-view table's three 11 to 13, the
+// irradiance table 14 (GL 4.1 promises 16 to a fragment shader).
+constexpr int kSkyViewUnit = 11, kIrradianceUnit = 14;
+// The surface irradiance table: 512 sun cosines x 16 altitudes up to a sixth of the shell
+// (10 km on Earth), p99 3e-4 of the noon ground's irradiance (tests/test_glsl.cpp).
+constexpr int kIrradianceWidth = 512, kIrradianceHeight = 16;
 
 }  // namespace
 
@@ -110,13 +131,36 @@ SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int
     table_program_ = std::make_unique<gl::GlProgram>(
         gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
         "atmolut-viewer sky-view table");
-    table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 2);
+    table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 3);
     table_->bind_textures(kSkyViewUnit);
+    draw_irradiance_table();
   }
   gl::check_gl_error("atmolut-viewer: setting up");
 }
 
 SceneRenderer::~SceneRenderer() { glDeleteVertexArrays(1, &vertex_array_); }
+
+float SceneRenderer::irradiance_top_m() const { return float(luts_->params().thickness() / 6.0); }
+
+void SceneRenderer::draw_irradiance_table() {
+  const gl::GlProgram program(gl::fullscreen_triangle_vertex_source(),
+                              "#version 410 core\n" + data_.defines + shader_library_source() + kIrradianceMain,
+                              "atmolut-viewer irradiance table");
+  irradiance_ = std::make_unique<gl::detail::FloatTarget>(kIrradianceWidth, kIrradianceHeight, 1);
+  GLint target = 0, viewport[4];
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  atmosphere_.bind(program.id());
+  glUniform1f(glGetUniformLocation(program.id(), "viewer_irradiance_top_m"), irradiance_top_m());
+  glUniform2i(glGetUniformLocation(program.id(), "viewer_table_size"), kIrradianceWidth, kIrradianceHeight);
+  irradiance_->bind();
+  glBindVertexArray(vertex_array_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  irradiance_->bind_textures(kIrradianceUnit);
+  gl::check_gl_error("atmolut-viewer: the irradiance table");
+}
 
 void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
   const FrameInputs f = frame_inputs(view, luts_->params(), width, height);
@@ -142,6 +186,9 @@ void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
   if (sky_view) {
     glUniform1i(glGetUniformLocation(p, "viewer_sky_rest"), kSkyViewUnit);
     glUniform1i(glGetUniformLocation(p, "viewer_sky_mie"), kSkyViewUnit + 1);
+    glUniform1i(glGetUniformLocation(p, "viewer_sky_transmittance"), kSkyViewUnit + 2);
+    glUniform1i(glGetUniformLocation(p, "viewer_irradiance"), kIrradianceUnit);
+    glUniform1f(glGetUniformLocation(p, "viewer_irradiance_top_m"), irradiance_top_m());
   }
   const glm::mat4 inverse(f.inverse_view_projection);
   const auto v3 = [&](const char* name, const glm::dvec3& v) {

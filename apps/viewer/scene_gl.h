@@ -29,9 +29,10 @@ struct LinearImage {
 
 class SceneRenderer {
  public:
-  // sky_view_width x sky_view_height > 0: a camera in the atmosphere takes each frame's light from
-  // a sky-view table of that size (atmolut_sky_view.glsl; 2 reads a pixel, about 1 % at 192 x 108),
-  // a camera in space the per-pixel evaluation.
+  // sky_view_width x sky_view_height > 0: a camera in the atmosphere takes each frame's light and
+  // transmittance from a sky-view table of that size and the ground's irradiance from the set's
+  // surface irradiance table (atmolut_sky_view.glsl; 4 reads a pixel, about 1 % at 192 x 108), a
+  // camera in space the per-pixel evaluation.
   explicit SceneRenderer(const LutSet& luts, ShaderTextureFormat format = ShaderTextureFormat::float32,
                          int sky_view_width = 0, int sky_view_height = 0);
   ~SceneRenderer();
@@ -45,12 +46,14 @@ class SceneRenderer {
 
  private:
   void draw(const ViewPreset& view, int width, int height);
+  void draw_irradiance_table();
+  float irradiance_top_m() const;
   const LutSet* luts_;
   ShaderData data_;
   gl::GlAtmosphere atmosphere_;
   gl::GlProgram program_;
   std::unique_ptr<gl::GlProgram> sky_view_program_, table_program_;
-  std::unique_ptr<gl::detail::FloatTarget> table_;
+  std::unique_ptr<gl::detail::FloatTarget> table_, irradiance_;
   unsigned vertex_array_ = 0;
 };
 

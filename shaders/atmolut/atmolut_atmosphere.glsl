@@ -45,7 +45,6 @@ vec3 atmo_sun_irradiance(float altitude_m, float mu_s) {
   float cos_factor = mu_s < -alpha ? 0.0f : (mu_s > alpha ? mu_s : (mu_s + alpha) * (mu_s + alpha) / (4.0f * alpha));
   return atmo.solar_irradiance * atmo_transmittance_to_sun(altitude_m, mu_s) * cos_factor;
 }
-// Skylight on a horizontal surface at altitude h (every baked order).
 // The sun's disk before the atmosphere along `view` (unit, as `sun`), 0 off the disk: Hestroffer
 // and Magnan 1998's limb darkening, normalized to the solar irradiance (sun_disk_radiance in
 // C++, physics.h). The sine from the cross product: 1 - cos is lost in float at these angles.
@@ -59,6 +58,7 @@ vec3 atmo_sun_disk_radiance(vec3 view, vec3 sun) {
   return atmo.solar_irradiance * (a + vec3(2.0f)) / (2.0f * ATMO_PI * sin_r * sin_r) * pow(vec3(mu_disk), a);
 }
 
+// Skylight on a horizontal surface at altitude h (every baked order).
 vec3 atmo_sky_irradiance(float altitude_m, float mu_s) {
   if (atmo.irradiance.present == 0) return vec3(0.0f);
   float h = clamp(altitude_m, 0.0f, atmo.thickness);

@@ -83,33 +83,75 @@ void atmo_sky_view_texels(int x, int y, int width, int height, float altitude_m,
   mie = atmo_sky_view_encode(mie_light);
 }
 
+// The row coordinate (texel units, 0 at row 0's centre) of a view of zenith cosine mu from a
+// camera at altitude h in a table of `height` rows: its half by the camera's own ground test.
+float atmo_sky_view_row(int height, float altitude_m, float mu) {
+  float horizon_zenith = atmo_sky_view_horizon_zenith(altitude_m);
+  float theta = acos(mu);
+  int half_rows = height / 2;
+  float r = atmo.bottom_radius + max(altitude_m, 0.0f);
+  if (!atmo_ray_hits_ground(r, max(altitude_m, 0.0f), mu)) {
+    float s = sqrt(clamp((horizon_zenith - theta) / horizon_zenith, 0.0f, 1.0f));
+    return float(half_rows - 1) * (1.0f - s);
+  }
+  float s = sqrt(clamp((theta - horizon_zenith) / (ATMO_PI - horizon_zenith), 0.0f, 1.0f));
+  return float(half_rows) + float(half_rows - 1) * s;
+}
+
 // The sky pass: the radiance of a whole view from a camera at altitude h (zenith `up`, sun
 // `sun_dir`, unit vectors) from the frame's table of width x height texels (texture 0: the
 // light less order 1's Mie light, texture 1: that light phase-free).
 vec3 atmo_sky_from_view_table(sampler2D rest, sampler2D mie, float altitude_m, vec3 up, vec3 view_dir, vec3 sun_dir) {
   ivec2 size = textureSize(rest, 0);
-  float horizon_zenith = atmo_sky_view_horizon_zenith(altitude_m);
   float mu = clamp(dot(up, view_dir), -1.0f, 1.0f);
-  float theta = acos(mu);
   // The view's azimuth from the sun's about up: cos_phi from the two horizontal components.
   vec3 view_h = view_dir - mu * up;
   vec3 sun_h = sun_dir - dot(up, sun_dir) * up;
   float norms = length(view_h) * length(sun_h);
   float cos_phi = norms > 0.0f ? clamp(dot(view_h, sun_h) / norms, -1.0f, 1.0f) : 1.0f;
   float x = acos(cos_phi) / ATMO_PI * float(size.x - 1);
-  int half_rows = size.y / 2;
-  float r = atmo.bottom_radius + max(altitude_m, 0.0f);
-  bool lower = atmo_ray_hits_ground(r, max(altitude_m, 0.0f), mu);
-  float y;
-  if (!lower) {
-    float s = sqrt(clamp((horizon_zenith - theta) / horizon_zenith, 0.0f, 1.0f));
-    y = float(half_rows - 1) * (1.0f - s);
-  } else {
-    float s = sqrt(clamp((theta - horizon_zenith) / (ATMO_PI - horizon_zenith), 0.0f, 1.0f));
-    y = float(half_rows) + float(half_rows - 1) * s;
-  }
+  float y = atmo_sky_view_row(size.y, altitude_m, mu);
   vec2 uv = vec2((x + 0.5f) / float(size.x), (y + 0.5f) / float(size.y));
   vec4 a = exp(textureLod(rest, uv, 0.0f));
   vec4 b = exp(textureLod(mie, uv, 0.0f));
   return vec3(a.x, a.y, a.z) + vec3(b.x, b.y, b.z) * atmo_mie_phase(dot(view_dir, sun_dir));
+}
+
+// The transmittance of a whole view (to the ground or the top) depends on its zenith angle
+// alone: a third texture of the table's size, each texel its row's transmittance (log-encoded,
+// as the light), read at the row's coordinate. What texel row y stores:
+vec4 atmo_sky_view_transmittance_texel(int y, int height, float altitude_m) {
+  AtmoSkyViewDirection v = atmo_sky_view_direction(0, y, 2, height, atmo_sky_view_horizon_zenith(altitude_m));
+  float h = clamp(altitude_m, 0.0f, atmo.thickness);
+  float r = atmo.bottom_radius + h;
+  float horizon = atmo_horizon_mu(r, atmo_rho(h));
+  float mu = v.lower ? min(v.mu, horizon) : max(v.mu, horizon);
+  return atmo_sky_view_encode(atmo_transmittance_along(r, h, mu, atmo_distance_to_boundary(r, h, mu, v.lower), v.lower));
+}
+vec3 atmo_transmittance_from_view_table(sampler2D transmittance, float altitude_m, vec3 up, vec3 view_dir) {
+  int height = textureSize(transmittance, 0).y;
+  float y = atmo_sky_view_row(height, altitude_m, clamp(dot(up, view_dir), -1.0f, 1.0f));
+  vec4 t = exp(textureLod(transmittance, vec2(0.5f, (y + 0.5f) / float(height)), 0.0f));
+  return vec3(t.x, t.y, t.z);
+}
+
+// ---- The surface irradiance table: sun and sky light on a horizontal surface, E(h, mu_s) =
+// atmo_sun_irradiance + atmo_sky_irradiance, made once per set by a pass (W x H texels, linear
+// RGB): 1 fetch a surface pixel instead of the disk's 8 chords. x: s = sign(mu_s) sqrt(|mu_s|) from
+// -1 to 1, texel centres at the ends, so texels crowd where the disk crosses the horizon; y: the
+// altitude, h_max v^2 for v from 0 to 1 (row 0 the ground).
+vec4 atmo_irradiance_table_texel(int x, int y, int width, int height, float altitude_max_m) {
+  float s = -1.0f + 2.0f * float(x) / float(width - 1);
+  float v = float(y) / float(height - 1);
+  float mu_s = s * abs(s), h = altitude_max_m * v * v;
+  return vec4(atmo_sun_irradiance(h, mu_s) + atmo_sky_irradiance(h, mu_s), 0.0f);
+}
+vec3 atmo_irradiance_from_table(sampler2D table, float altitude_max_m, float altitude_m, float mu_s) {
+  ivec2 size = textureSize(table, 0);
+  float s = sign(mu_s) * sqrt(abs(mu_s));
+  float v = sqrt(clamp(altitude_m / altitude_max_m, 0.0f, 1.0f));
+  vec2 uv = vec2((0.5f + (0.5f * s + 0.5f) * float(size.x - 1)) / float(size.x),
+                 (0.5f + v * float(size.y - 1)) / float(size.y));
+  vec4 e = textureLod(table, uv, 0.0f);
+  return vec3(e.x, e.y, e.z);
 }
