@@ -21,45 +21,13 @@
 #include <atmolut/shader_data.h>
 
 #include "glsl/glsl_bind.h"
+#include "methods_glsl.h"
 #include "render_target.h"
 
 namespace {
 
 using namespace atmolut;
 
-// The seed paper's Algorithms 1 and 2 as a shader: 30 midpoint samples along the view, each
-// with 20 midpoint samples of the optical depth to the sun and 20 back to the camera (Rayleigh
-// and Mie; channel 0 and 1 of the optical-depth table are theirs).
-const char* kSeedSource = R"(
-vec3 seed_sky(AtmoSegment seg) {
-  if (!seg.in_air) return vec3(0.0);
-  float dt = seg.air_m / 30.0;
-  float pr = atmo_rayleigh_phase(seg.nu);
-  float pm = atmo_mie_phase(seg.nu);
-  vec3 sum = vec3(0.0);
-  for (int i = 0; i < 30; ++i) {
-    float t = (float(i) + 0.5) * dt;
-    AtmoPoint p = atmo_clamp_point(atmo_point_at(seg.r, seg.h, seg.mu, t));
-    float mu_s_t = atmo_mu_s_at(seg.r, seg.mu_s, seg.nu, t, p.r);
-    if (atmo_ray_hits_ground(p.r, p.h, mu_s_t)) continue;
-    float d_sun = atmo_distance_to_top(p.r, p.h, mu_s_t);
-    vec2 column = vec2(0.0);
-    for (int j = 0; j < 20; ++j) {
-      AtmoPoint q = atmo_point_at(p.r, p.h, mu_s_t, (float(j) + 0.5) * d_sun / 20.0);
-      column += vec2(atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, q.h),
-                     atmo_density(atmo.mie_density_kind, atmo.mie_density, q.h)) * (d_sun / 20.0);
-      AtmoPoint c = atmo_point_at(seg.r, seg.h, seg.mu, (float(j) + 0.5) * t / 20.0);
-      column += vec2(atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, c.h),
-                     atmo_density(atmo.mie_density_kind, atmo.mie_density, c.h)) * (t / 20.0);
-    }
-    vec3 tau = atmo.channel_extinction[0] * column.x + atmo.channel_extinction[1] * column.y;
-    float dr = atmo_density(atmo.rayleigh_density_kind, atmo.rayleigh_density, p.h);
-    float dm = atmo_density(atmo.mie_density_kind, atmo.mie_density, p.h);
-    sum += (atmo.rayleigh_scattering * (dr * pr) + atmo.mie_scattering * (dm * pm)) * exp(-tau);
-  }
-  return sum * dt * atmo.solar_irradiance;
-}
-)";
 
 // Per pixel: the view through a pinhole camera (forward, right, up_cam; tan of the half angles),
 // the local zenith +z, then the pass's function.
@@ -109,7 +77,7 @@ std::vector<Pass> passes() {
   const std::string aerial =
       "atmo_radiance_to_point(bench_altitude_m, zenith, view, bench_distance_m, bench_sun, true, transmittance)";
   const std::string seed =
-      "seed_sky(atmo_segment_from_vectors(bench_altitude_m, zenith, view, bench_sun, -1.0)); transmittance = vec3(1.0)";
+      "atmo_seed_segment(atmo_segment_from_vectors(bench_altitude_m, zenith, view, bench_sun, -1.0), transmittance)";
   return {
       {"lut", "LUTs, sampler-blended logs", "", sky, 45.0, -1.0, false},
       {"lut-defines", "LUTs, the set's ATMO_HAS_ defines", "defines", sky, 45.0, -1.0, false},
@@ -269,7 +237,7 @@ int main(int argc, char** argv) {
       if (defines.rfind("defines", 0) == 0) defines = data.defines + defines.substr(7);
       const std::string library = "#version 410 core\n" + defines + shader_library_source();
       const gl::GlProgram program(gl::fullscreen_triangle_vertex_source(),
-                                  library + (pass.seed ? kSeedSource : "") + pass_main(pass.call), pass.name);
+                                  library + (pass.seed ? bench::methods_glsl_source() : "") + pass_main(pass.call), pass.name);
       const gl::GlAtmosphere& atmo = pass.half ? atmosphere16 : atmosphere;
       const Camera cam = camera(width, height, pass.sun_zenith_deg);
       atmo.bind(program.id());

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <atmolut/accuracy.h>
+#include <atmolut/methods.h>
 #include <atmolut/atmolut.h>
 #include <atmolut/shader_data.h>
 
@@ -161,6 +162,48 @@ TEST(GlslSkyView, TableMatchesTheViewsItInterpolates) {
       EXPECT_LE(e.radiance.p99, near_top ? 4e-2 : 8e-3);
       EXPECT_LE(e.radiance.max, near_top ? 6e-2 : 3.5e-2);
     }
+}
+
+// The comparison methods' GLSL (shaders/methods/) against their C++ twins (methods.h) on the
+// views of GlslAgainstLutSet: the same samples in float. Rayleigh and Mie only (the shader's
+// densities), so on the seed atmosphere and on earth without its ozone.
+TEST(GlslMethods, SeedAndRaymarchAsTheirCppTwins) {
+  AtmosphereParams no_ozone = preset("earth");
+  no_ozone.ozone.reset();
+  for (const GlslCase& c : {GlslCase{"seed", preset("seed")}, GlslCase{"earth_no_ozone", no_ozone}}) {
+    const LutSet& luts = baked(c);
+    const ShaderData data = shader_data(luts);
+    ASSERT_EQ(g::bind(data), "");
+    std::vector<ViewAngles> views = test::glsl_views(c.params);
+    views.resize(600);  // the seed's nested loops cost 1200 density evaluations a view
+    std::vector<RadianceTransmittance> seed_got, seed_want, march_got, march_want;
+    for (const ViewAngles& v : views) {
+      const test::ShaderViewInputs in = test::shader_view_inputs(c.params, v);
+      const g::AtmoSegment seg = g::atmo_segment(float(in.altitude_m), float(in.mu), float(in.sin_mu), float(in.mu_s),
+                                                 float(in.nu), float(in.sun_across), float(in.max_distance_m));
+      g::vec3 t;
+      const g::vec3 l_seed = g::atmo_seed_segment(seg, t);
+      seed_got.push_back({to_rgb(l_seed), to_rgb(t)});
+      const g::vec3 l_march = g::atmo_raymarch_segment(seg, t);
+      march_got.push_back({to_rgb(l_march), to_rgb(t)});
+      const AirSegment air = clip_to_atmosphere(v.ray(c.params), glm::dvec3(0.0), c.params.bottom_radius,
+                                                c.params.top_radius);
+      seed_want.push_back(seed_single_scattering(c.params, air));
+      march_want.push_back(raymarch_single_scattering(luts, air, g::ATMO_RAYMARCH_SAMPLES));
+    }
+    for (bool seed : {true, false}) {
+      const RadianceErrors e = seed ? compare_radiance(seed_got, seed_want) : compare_radiance(march_got, march_want);
+      std::printf("%s %s GLSL against C++: radiance p99 %.2e max %.2e; transmittance p99 %.2e max %.2e\n",
+                  c.name.c_str(), seed ? "seed" : "raymarch", e.radiance.p99, e.radiance.max, e.transmittance.p99,
+                  e.transmittance.max);
+      EXPECT_EQ(e.radiance.non_finite + e.transmittance.non_finite, 0u);
+      // Measured p99 under 5.2e-5, max 1.5e-4 (float against double, the same samples).
+      EXPECT_LE(e.radiance.p99, 1e-4);
+      EXPECT_LE(e.radiance.max, 1e-3);
+      EXPECT_LE(e.transmittance.p99, 1e-4);
+      EXPECT_LE(e.transmittance.max, 1e-3);
+    }
+  }
 }
 
 // The surface irradiance table (512 x 16 texels over 0 to 10 km) against atmo_sun_irradiance +

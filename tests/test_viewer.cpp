@@ -195,6 +195,37 @@ TEST(Viewer, SkyViewModeStaysCloseToThePerPixelFrame) {
   gl::check_gl_error("the viewer sky-view test");
 }
 
+// The method switch: the seed paper's loops and the ray-march in the scene's shader against
+// their C++ twins on the same pixels (earth without ozone: the shaders take Rayleigh and Mie),
+// and the sky-view table refused for them.
+TEST(Viewer, SeedAndRaymarchMethodsMatchTheirCppTwins) {
+  test_context();
+  AtmosphereParams p = preset("earth");
+  p.ozone.reset();
+  const LutSet luts = bake(p);
+  EXPECT_THROW(viewer::SceneRenderer(luts, ShaderTextureFormat::float32, 192, 108, viewer::SceneMethod::seed), Error);
+  constexpr int kW = 48, kH = 27;
+  for (viewer::SceneMethod method : {viewer::SceneMethod::seed, viewer::SceneMethod::raymarch})
+    for (const char* name : {"sunset", "orbit-400km"}) {
+      viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, method);
+      const ViewPreset view = view_preset(name, p);
+      const viewer::LinearImage image = renderer.render(view, kW, kH);
+      std::vector<RadianceTransmittance> got, want;
+      for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+          got.push_back({pixel(image, x, y), Rgb(1.0)});
+          want.push_back({viewer::cpu_pixel(luts, view, kW, kH, x, y, method).radiance, Rgb(1.0)});
+        }
+      const RadianceErrors e = compare_radiance(got, want);
+      std::printf("viewer %s %s: radiance p50 %.2e p99 %.2e max %.2e\n", viewer::name_of(method), name, e.radiance.p50,
+                  e.radiance.p99, e.radiance.max);
+      EXPECT_EQ(e.radiance.non_finite, 0u);
+      EXPECT_LE(e.radiance.p99, 2e-4);
+      EXPECT_LE(e.radiance.max, 1e-3);
+    }
+  gl::check_gl_error("the viewer methods test");
+}
+
 // The sun's disk, looked at through a 1.6 degree frame from the ground (sun 60 degrees from the
 // zenith: 33 pixels across): each pixel against the C++, the disk's light (the frame less the
 // sky, over each pixel's solid angle) the solar irradiance times the transmittance towards the

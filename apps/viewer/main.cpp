@@ -15,6 +15,7 @@
 #include <atmolut/exr.h>
 #include <atmolut/gl.h>
 
+#include "benchmark.h"
 #include "image_io.h"
 #include "scene_gl.h"
 
@@ -24,7 +25,8 @@ namespace {
 
 struct Options {
   std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
-  std::string exposure = "10";
+  std::string exposure = "10", method = "lut";
+  bool benchmark = false;
   int frames = 0;
 };
 
@@ -65,6 +67,21 @@ int run(const Options& o) {
   parse_size(o.size, width, height);
   view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
   const std::optional<double> exposure = parse_exposure(o.exposure);
+  const viewer::SceneMethod method = viewer::scene_method(o.method);
+  if (o.frames < 0 || o.frames > 100000) throw Error("--frames: expected 0 to 100000");
+  if (o.benchmark) {
+    set_file_threads(int(std::max(1u, std::thread::hardware_concurrency())));
+    const LutSet luts = load_atmosphere(o);
+    const gl::GlContext context;
+    viewer::BenchmarkOptions b;
+    b.width = width;
+    b.height = height;
+    if (o.frames > 0) b.frames = o.frames;
+    if (!o.sky_view.empty()) parse_size(o.sky_view, b.sky_view_width, b.sky_view_height, "--sky-view");
+    std::cout << "atmolut-viewer --benchmark on " << context.renderer() << "\n";
+    viewer::run_benchmark(luts, view_preset(o.view, luts.params()), b, std::cout);
+    return 0;
+  }
   if (o.screenshot.empty()) {
     std::fprintf(stderr, "atmolut-viewer: the window mode is not built yet; --screenshot FILE renders headless\n");
     return 2;
@@ -75,16 +92,22 @@ int run(const Options& o) {
   const gl::GlContext context;
   int table_width = 0, table_height = 0;
   if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height, method);
   const viewer::LinearImage image = renderer.render(view, width, height);
   viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
             << ", on " << context.renderer() << ")\n";
   if (o.frames > 0) {
-    std::vector<double> ms = renderer.time_frames(view, width, height, o.frames);
-    std::sort(ms.begin(), ms.end());
-    std::printf("%s %dx%d: %.1f ms per frame (median of %d, min %.1f, glFinish after each)\n", view.name.c_str(),
-                width, height, ms[ms.size() / 2], o.frames, ms.front());
+    std::vector<double> gpu, wall;
+    for (const auto& t : renderer.time_frames(view, width, height, o.frames)) {
+      gpu.push_back(t.gpu_ms);
+      wall.push_back(t.wall_ms);
+    }
+    std::sort(gpu.begin(), gpu.end());
+    std::sort(wall.begin(), wall.end());
+    std::printf("%s %dx%d, %s: %.1f ms per frame (median of %d; GPU time %.1f; min %.1f; glFinish after each)\n",
+                view.name.c_str(), width, height, o.method.c_str(), wall[wall.size() / 2], o.frames,
+                gpu[gpu.size() / 2], wall.front());
   }
   return 0;
 }
@@ -106,6 +129,10 @@ int main(int argc, char** argv) {
   app.add_option("--exposure", o.exposure,
                  "exposure before tone mapping: a number (default 10) or auto (key 0.5 over the log-average luminance)");
   app.add_option("--frames", o.frames, "then time this many frames and print ms per frame (median)");
+  app.add_option("--method", o.method, "the light along each view: lut (default), seed, raymarch");
+  app.add_flag("--benchmark", o.benchmark,
+               "render the view by every method (--frames each, default 5) headless and print ms per frame and "
+               "the ratios");
   app.add_option("--sky-view", o.sky_view,
                  "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
                  "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");

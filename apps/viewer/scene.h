@@ -2,6 +2,8 @@
 // atmolut-viewer's scene, GL-free: the analytic ground sphere under the baked atmosphere, seen
 // through a ViewPreset. What the fragment shader (scene_gl.cpp) takes per frame, computed here
 // in double, and the same pixel in C++ from LutSet (the parity tests' reference).
+#include <string>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -9,6 +11,14 @@
 #include <atmolut/views.h>
 
 namespace atmolut::viewer {
+
+// What gives the light along each view: the baked tables (all orders), or single scattering by
+// the seed paper's nested loops (30 x 20 samples) or a 64-sample ray-march over the optical-depth
+// table (shaders/methods/atmolut_methods.glsl; C++: methods.h). The ground's shading is the
+// tables' in every method.
+enum class SceneMethod { lut, seed, raymarch };
+SceneMethod scene_method(const std::string& name);  // "lut", "seed", "raymarch"; Error otherwise
+const char* name_of(SceneMethod method);
 
 // The shader's uniforms: camera-relative directions and the camera's altitude, never a world
 // position (docs/shaders.md section 3).
@@ -44,6 +54,9 @@ Rgb ground_radiance(const LutSet& luts, double mu_s);
 // One pixel in C++: the ground (its shading through the aerial perspective to it, L = T surface
 // + in-scatter, luts.sky with max_distance the padded hit distance) or the sky (luts.sky) with
 // the sun's disk (sun_disk_radiance in physics.h times the view's transmittance).
-ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py);
+// `method`: the C++ twin of the shader's (seed_single_scattering, raymarch_single_scattering
+// with 64 samples), whose GLSL takes Rayleigh and Mie only: compare on a set without ozone.
+ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
+                     SceneMethod method = SceneMethod::lut);
 
 }  // namespace atmolut::viewer

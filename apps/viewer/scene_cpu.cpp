@@ -4,12 +4,28 @@
 
 #include <glm/geometric.hpp>
 
+#include <atmolut/error.h>
 #include <atmolut/geometry.h>
+#include <atmolut/methods.h>
 #include <atmolut/physics.h>
 
 #include "scene.h"
 
 namespace atmolut::viewer {
+
+SceneMethod scene_method(const std::string& name) {
+  for (SceneMethod m : {SceneMethod::lut, SceneMethod::seed, SceneMethod::raymarch})
+    if (name == name_of(m)) return m;
+  throw Error("unknown method \"" + name + "\": expected lut, seed or raymarch");
+}
+
+const char* name_of(SceneMethod method) {
+  switch (method) {
+    case SceneMethod::seed: return "seed";
+    case SceneMethod::raymarch: return "raymarch";
+    default: return "lut";
+  }
+}
 
 FrameInputs frame_inputs(const ViewPreset& view, const AtmosphereParams& params, int width, int height) {
   FrameInputs f;
@@ -35,7 +51,20 @@ Rgb ground_radiance(const LutSet& luts, double mu_s) {
   return p.ground_albedo * irradiance / std::numbers::pi;
 }
 
-ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py) {
+namespace {
+
+// The light along the ray by `method` (the shader's segment: to the top, or the padded ground).
+RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, SceneMethod method) {
+  if (method == SceneMethod::lut) return luts.sky(ray);
+  const AtmosphereParams& p = luts.params();
+  const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+  return method == SceneMethod::seed ? seed_single_scattering(p, seg) : raymarch_single_scattering(luts, seg, 64);
+}
+
+}  // namespace
+
+ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
+                     SceneMethod method) {
   const AtmosphereParams& p = luts.params();
   ViewRay ray = pixel_ray(view, width, height, px, py);
   ScenePixel pixel;
@@ -45,10 +74,10 @@ ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int 
     const glm::dvec3 hit = ray.origin + pixel.hit_distance * ray.direction;
     const Rgb surface = ground_radiance(luts, glm::dot(glm::normalize(hit), ray.sun_direction));
     ray.max_distance = pixel.hit_distance * (1.0 + kHitDistancePad);
-    const RadianceTransmittance aerial = luts.sky(ray);
+    const RadianceTransmittance aerial = segment_light(luts, ray, method);
     pixel.radiance = aerial.transmittance * surface + aerial.radiance;
   } else {
-    const RadianceTransmittance sky = luts.sky(ray);
+    const RadianceTransmittance sky = segment_light(luts, ray, method);
     const double sin_view_sun = glm::length(glm::cross(ray.direction, ray.sun_direction));
     pixel.radiance = sky.radiance + sky.transmittance * sun_disk_radiance(p, sin_view_sun,
                                                                           glm::dot(ray.direction, ray.sun_direction));

@@ -6,6 +6,9 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <atmolut/error.h>
+
+#include "methods_glsl.h"
 #include "render_target.h"
 #include "scene.h"
 
@@ -61,7 +64,13 @@ void main() {
   float max_distance = d >= 0.0f ? d * (1.0f + viewer_hit_pad) : -1.0f;
   AtmoSegment seg = atmo_segment_from_vectors(h, viewer_up, view, viewer_sun, max_distance);
   vec3 transmittance;
+#if defined(VIEWER_METHOD_SEED)
+  vec3 radiance = atmo_seed_segment(seg, transmittance);
+#elif defined(VIEWER_METHOD_RAYMARCH)
+  vec3 radiance = atmo_raymarch_segment(seg, transmittance);
+#else
   vec3 radiance = atmo_segment_radiance(seg, true, transmittance);
+#endif
 #endif
   if (d >= 0.0f) {
     float r = atmo.bottom_radius + h;
@@ -114,16 +123,23 @@ constexpr int kIrradianceWidth = 512, kIrradianceHeight = 16;
 
 }  // namespace
 
-std::string scene_fragment_source(const ShaderData& data, bool sky_view) {
-  return "#version 410 core\n" + data.defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") +
-         shader_library_source() + kSceneMain;
+std::string scene_fragment_source(const ShaderData& data, bool sky_view, SceneMethod method) {
+  const char* define = method == SceneMethod::seed       ? "#define VIEWER_METHOD_SEED\n"
+                       : method == SceneMethod::raymarch ? "#define VIEWER_METHOD_RAYMARCH\n"
+                                                         : "";
+  return "#version 410 core\n" + data.defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") + define +
+         shader_library_source() + methods_glsl_source() + kSceneMain;
 }
 
-SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height)
+SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height,
+                             SceneMethod method)
     : luts_(&luts),
       data_(shader_data(luts)),
       atmosphere_(data_, format),
-      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false), "atmolut-viewer scene") {
+      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false, method),
+               std::string("atmolut-viewer scene, ") + name_of(method)) {
+  if (sky_view_width > 0 && method != SceneMethod::lut)
+    throw Error(std::string("the sky-view table serves the lut method, not ") + name_of(method));
   glGenVertexArrays(1, &vertex_array_);
   if (sky_view_width > 0) {
     sky_view_program_ = std::make_unique<gl::GlProgram>(gl::fullscreen_triangle_vertex_source(),
@@ -221,19 +237,29 @@ LinearImage SceneRenderer::render(const ViewPreset& view, int width, int height)
   return image;
 }
 
-std::vector<double> SceneRenderer::time_frames(const ViewPreset& view, int width, int height, int frames) {
+std::vector<SceneRenderer::FrameTime> SceneRenderer::time_frames(const ViewPreset& view, int width, int height,
+                                                                 int frames) {
   gl::detail::FloatTarget target(width, height, 1);
   target.bind();
-  std::vector<double> ms;
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  std::vector<FrameTime> times;
   glFinish();
   for (int k = 0; k < frames; ++k) {
     const auto start = std::chrono::steady_clock::now();
+    glBeginQuery(GL_TIME_ELAPSED, query);
     draw(view, width, height);
+    glEndQuery(GL_TIME_ELAPSED);
     glFinish();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
+    times.push_back({double(ns) * 1e-6, wall});
   }
+  glDeleteQueries(1, &query);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return ms;
+  gl::check_gl_error("atmolut-viewer: timing frames");
+  return times;
 }
 
 }  // namespace atmolut::viewer

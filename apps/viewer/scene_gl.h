@@ -11,15 +11,18 @@
 #include <atmolut/shader_data.h>
 #include <atmolut/views.h>
 
+#include "scene.h"
+
 namespace atmolut::gl::detail {
 class FloatTarget;
 }
 
 namespace atmolut::viewer {
 
-// "#version 410 core", the set's defines, shader_library_source() and the scene's main; with
-// sky_view, the main that reads the frame's sky-view table.
-std::string scene_fragment_source(const ShaderData& data, bool sky_view = false);
+// "#version 410 core", the set's defines, shader_library_source(), the comparison methods
+// (shaders/methods/) and the scene's main for `method`; with sky_view, the main that reads the
+// frame's sky-view table.
+std::string scene_fragment_source(const ShaderData& data, bool sky_view = false, SceneMethod method = SceneMethod::lut);
 
 // Linear radiance, RGBA floats, row 0 at the top; alpha 1 where the view hits the ground.
 struct LinearImage {
@@ -33,16 +36,23 @@ class SceneRenderer {
   // transmittance from a sky-view table of that size and the ground's irradiance from the set's
   // surface irradiance table (atmolut_sky_view.glsl; 4 reads a pixel, about 1 % at 192 x 108), a
   // camera in space the per-pixel evaluation.
+  // `method`: the light along each view from the tables (lut), or single scattering by the seed
+  // paper's loops or the ray-march (scene.h); the sky-view table serves the lut method only
+  // (Error otherwise).
   explicit SceneRenderer(const LutSet& luts, ShaderTextureFormat format = ShaderTextureFormat::float32,
-                         int sky_view_width = 0, int sky_view_height = 0);
+                         int sky_view_width = 0, int sky_view_height = 0, SceneMethod method = SceneMethod::lut);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
   // One frame into an RGBA32F target, read back. Throws Error on a GL error.
   LinearImage render(const ViewPreset& view, int width, int height);
-  // Milliseconds of each of `frames` frames of the view, glFinish after each.
-  std::vector<double> time_frames(const ViewPreset& view, int width, int height, int frames);
+  // Each of `frames` frames of the view: milliseconds of GPU time (a GL_TIME_ELAPSED query) and
+  // of wall time to glFinish.
+  struct FrameTime {
+    double gpu_ms, wall_ms;
+  };
+  std::vector<FrameTime> time_frames(const ViewPreset& view, int width, int height, int frames);
 
  private:
   void draw(const ViewPreset& view, int width, int height);

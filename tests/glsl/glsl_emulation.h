@@ -103,6 +103,7 @@ inline vec4 textureLod(const sampler2DArray& s, vec3 uvl, float) {
 #include "../../shaders/atmolut/atmolut_integrate.glsl"
 #include "../../shaders/atmolut/atmolut_atmosphere.glsl"
 #include "../../shaders/atmolut/atmolut_sky_view.glsl"
+#include "../../shaders/methods/atmolut_methods.glsl"
 #undef uniform
 #undef IN
 #undef OUT
