@@ -1,8 +1,10 @@
 // atmolut-viewer's frame on the GL driver (llvmpipe in CI): every view preset read back as
 // linear radiance against the same pixels in C++ from LutSet (apps/viewer/scene.h), and the
 // pictures' plausibility.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 #include <atmolut/atmolut.h>
 #include <atmolut/gl.h>
 #include <atmolut/physics.h>
+#include <atmolut/reference.h>
 
 #include "gl_test_context.h"
 #include "scene.h"
@@ -224,6 +227,92 @@ TEST(Viewer, SeedAndRaymarchMethodsMatchTheirCppTwins) {
       EXPECT_LE(e.radiance.max, 1e-3);
     }
   gl::check_gl_error("the viewer methods test");
+}
+
+// High exposure at twilight (engines auto-expose at night; SpaceEngine saw blocky horizons and a
+// glow that never fades in Bruneton's tables). The measure: the twilight preset's sky, single
+// scattering, tone-mapped at 10^4 times the default exposure (1e5 over the sun's colour; no
+// dither, float codes 0 to 255), from the GL frame and from the reference integration of each
+// pixel's ray in double: their difference, and the difference of their discrete Laplacians (a
+// block's edge or a band's step is a Laplacian spike the reference lacks), in codes, over sky
+// pixels whose four neighbours are sky. Then every order: the zenith fades as the sun sinks
+// through the baked range (6 to 12 degrees below the horizon), by a factor of at least 10 for
+// each 3 degrees.
+TEST(Viewer, HighExposureTwilightHasNoBlocksTheReferenceLacks) {
+  test_context();
+  const LutSet luts = bake(preset("earth"));
+  const AtmosphereParams& p = luts.params();
+  constexpr int kW = 112, kH = 63;
+  constexpr double kExposure = 10.0 * 1e4;
+  const ViewPreset view = view_preset("twilight", p);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, viewer::SceneMethod::lut, false);
+  const viewer::LinearImage image = renderer.render(view, kW, kH);
+  const auto code = [&](const Rgb& radiance) {
+    Rgb out;
+    for (int c = 0; c < 3; ++c) {
+      const double x = 1.0 - std::exp(-kExposure * std::max(radiance[c], 0.0) / p.solar_irradiance[c]);
+      out[c] = 255.0 * (x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055);
+    }
+    return out;
+  };
+  std::vector<Rgb> gl_code(kW * kH), ref_code(kW * kH);
+  std::vector<char> sky(kW * kH);
+  const auto reference_rows = [&](int first, int step) {
+    for (int y = first; y < kH; y += step)
+      for (int x = 0; x < kW; ++x) {
+        const size_t k = size_t(y) * kW + size_t(x);
+        const ViewRay ray = pixel_ray(view, kW, kH, x, y);
+        sky[k] = !ground(image, x, y) && viewer::ground_distance(ray.origin, ray.direction, p.bottom_radius) < 0.0;
+        gl_code[k] = code(pixel(image, x, y));
+        if (sky[k]) ref_code[k] = code(reference_single_scattering(p, ray).radiance);
+      }
+  };
+  const int threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(reference_rows, t, threads);
+  for (std::thread& t : pool) t.join();
+  std::vector<double> value_error, laplacian_error;
+  double lightest = 0.0;
+  for (int y = 1; y + 1 < kH; ++y)
+    for (int x = 1; x + 1 < kW; ++x) {
+      const size_t k = size_t(y) * kW + size_t(x);
+      if (!sky[k] || !sky[k - 1] || !sky[k + 1] || !sky[k - kW] || !sky[k + kW]) continue;
+      const auto laplacian = [&](const std::vector<Rgb>& c) { return c[k - 1] + c[k + 1] + c[k - kW] + c[k + kW] - 4.0 * c[k]; };
+      const Rgb dv = glm::abs(gl_code[k] - ref_code[k]), dl = glm::abs(laplacian(gl_code) - laplacian(ref_code));
+      value_error.push_back(std::max({dv.r, dv.g, dv.b}));
+      laplacian_error.push_back(std::max({dl.r, dl.g, dl.b}));
+      lightest = std::max(lightest, ref_code[k].g);
+    }
+  ASSERT_GT(value_error.size(), size_t(kW * kH / 3));
+  std::sort(value_error.begin(), value_error.end());
+  std::sort(laplacian_error.begin(), laplacian_error.end());
+  const auto p99 = [](const std::vector<double>& v) { return v[v.size() * 99 / 100]; };
+  std::printf("twilight x1e4 (%zu sky pixels, reference green up to code %.0f): code difference p99 %.3f max %.3f; "
+              "Laplacian difference p99 %.3f max %.3f\n",
+              value_error.size(), lightest, p99(value_error), value_error.back(), p99(laplacian_error),
+              laplacian_error.back());
+  EXPECT_GT(lightest, 100.0);  // the exposure shows the twilight sky, not black
+  // Measured on llvmpipe (160 x 90): code difference p99 0.033, max 0.036; Laplacian p99 0.009,
+  // max 0.012 (single scattering in the twilight band is integrated along the ray, not read
+  // from the 4D table). Bounded a little above; one 8-bit step is 1.
+  EXPECT_LE(p99(value_error), 0.1);
+  EXPECT_LE(value_error.back(), 0.25);
+  EXPECT_LE(p99(laplacian_error), 0.05);
+  EXPECT_LE(laplacian_error.back(), 0.1);
+
+  // Every order: the zenith's light fades with the sun's depression (no glow left behind).
+  double previous = 0.0;
+  for (double sun_zenith_deg : {96.0, 99.0, 102.0}) {
+    ViewPreset up = view;
+    up.sun_zenith_deg = sun_zenith_deg;
+    const Rgb zenith = viewer::cpu_pixel(luts, up, kW, kH, kW / 2, 0).radiance;
+    std::printf("sun %.0f deg: the frame's top pixel, all orders, green %.3e\n", sun_zenith_deg, zenith.g);
+    if (previous > 0.0) {
+      EXPECT_LT(zenith.g, 0.1 * previous) << sun_zenith_deg;
+    }
+    previous = zenith.g;
+  }
+  gl::check_gl_error("the viewer high-exposure test");
 }
 
 // The sun's disk, looked at through a 1.6 degree frame from the ground (sun 60 degrees from the

@@ -25,7 +25,7 @@ namespace {
 
 struct Options {
   std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
-  std::string exposure = "10", method = "lut";
+  std::string exposure = "10", method = "lut", scattering = "multiple";
   bool benchmark = false;
   int frames = 0;
 };
@@ -68,6 +68,8 @@ int run(const Options& o) {
   view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
   const std::optional<double> exposure = parse_exposure(o.exposure);
   const viewer::SceneMethod method = viewer::scene_method(o.method);
+  if (o.scattering != "single" && o.scattering != "multiple")
+    throw Error("--scattering: expected single or multiple, got \"" + o.scattering + "\"");
   if (o.frames < 0 || o.frames > 100000) throw Error("--frames: expected 0 to 100000");
   if (o.benchmark) {
     set_file_threads(int(std::max(1u, std::thread::hardware_concurrency())));
@@ -92,7 +94,8 @@ int run(const Options& o) {
   const gl::GlContext context;
   int table_width = 0, table_height = 0;
   if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height, method);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height, method,
+                                 o.scattering == "multiple");
   const viewer::LinearImage image = renderer.render(view, width, height);
   viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
@@ -130,6 +133,8 @@ int main(int argc, char** argv) {
                  "exposure before tone mapping: a number (default 10) or auto (key 0.5 over the log-average luminance)");
   app.add_option("--frames", o.frames, "then time this many frames and print ms per frame (median)");
   app.add_option("--method", o.method, "the light along each view: lut (default), seed, raymarch");
+  app.add_option("--scattering", o.scattering,
+                 "lut's light along each view: multiple (every baked order, default) or single");
   app.add_flag("--benchmark", o.benchmark,
                "render the view by every method (--frames each, default 5) headless and print ms per frame and "
                "the ratios");

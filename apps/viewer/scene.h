@@ -57,6 +57,6 @@ Rgb ground_radiance(const LutSet& luts, double mu_s);
 // `method`: the C++ twin of the shader's (seed_single_scattering, raymarch_single_scattering
 // with 64 samples), whose GLSL takes Rayleigh and Mie only: compare on a set without ozone.
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
-                     SceneMethod method = SceneMethod::lut);
+                     SceneMethod method = SceneMethod::lut, bool all_orders = true);
 
 }  // namespace atmolut::viewer

@@ -54,8 +54,8 @@ Rgb ground_radiance(const LutSet& luts, double mu_s) {
 namespace {
 
 // The light along the ray by `method` (the shader's segment: to the top, or the padded ground).
-RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, SceneMethod method) {
-  if (method == SceneMethod::lut) return luts.sky(ray);
+RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, SceneMethod method, bool all_orders) {
+  if (method == SceneMethod::lut) return luts.sky(ray, glm::dvec3(0.0), all_orders);
   const AtmosphereParams& p = luts.params();
   const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
   return method == SceneMethod::seed ? seed_single_scattering(p, seg) : raymarch_single_scattering(luts, seg, 64);
@@ -64,7 +64,7 @@ RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, Scen
 }  // namespace
 
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
-                     SceneMethod method) {
+                     SceneMethod method, bool all_orders) {
   const AtmosphereParams& p = luts.params();
   ViewRay ray = pixel_ray(view, width, height, px, py);
   ScenePixel pixel;
@@ -74,10 +74,10 @@ ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int 
     const glm::dvec3 hit = ray.origin + pixel.hit_distance * ray.direction;
     const Rgb surface = ground_radiance(luts, glm::dot(glm::normalize(hit), ray.sun_direction));
     ray.max_distance = pixel.hit_distance * (1.0 + kHitDistancePad);
-    const RadianceTransmittance aerial = segment_light(luts, ray, method);
+    const RadianceTransmittance aerial = segment_light(luts, ray, method, all_orders);
     pixel.radiance = aerial.transmittance * surface + aerial.radiance;
   } else {
-    const RadianceTransmittance sky = segment_light(luts, ray, method);
+    const RadianceTransmittance sky = segment_light(luts, ray, method, all_orders);
     const double sin_view_sun = glm::length(glm::cross(ray.direction, ray.sun_direction));
     pixel.radiance = sky.radiance + sky.transmittance * sun_disk_radiance(p, sin_view_sun,
                                                                           glm::dot(ray.direction, ray.sun_direction));

@@ -69,7 +69,7 @@ void main() {
 #elif defined(VIEWER_METHOD_RAYMARCH)
   vec3 radiance = atmo_raymarch_segment(seg, transmittance);
 #else
-  vec3 radiance = atmo_segment_radiance(seg, true, transmittance);
+  vec3 radiance = atmo_segment_radiance(seg, VIEWER_ALL_ORDERS, transmittance);
 #endif
 #endif
   if (d >= 0.0f) {
@@ -98,7 +98,7 @@ layout(location = 1) out vec4 viewer_mie;
 layout(location = 2) out vec4 viewer_transmittance;
 void main() {
   atmo_sky_view_texels(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x, viewer_table_size.y,
-                       viewer_altitude_m, viewer_mu_s, true, viewer_rest, viewer_mie);
+                       viewer_altitude_m, viewer_mu_s, VIEWER_ALL_ORDERS, viewer_rest, viewer_mie);
   viewer_transmittance = atmo_sky_view_transmittance_texel(int(gl_FragCoord.y), viewer_table_size.y, viewer_altitude_m);
 }
 )";
@@ -121,31 +121,39 @@ constexpr int kSkyViewUnit = 11, kIrradianceUnit = 14;
 // (10 km on Earth), p99 3e-4 of the noon ground's irradiance (tests/test_glsl.cpp).
 constexpr int kIrradianceWidth = 512, kIrradianceHeight = 16;
 
+// The program's head: the version, the set's defines, whether the tables' light takes every
+// baked order, the library.
+std::string library_head(const ShaderData& data, bool all_orders, const std::string& defines = "") {
+  return "#version 410 core\n" + data.defines + defines + "const bool VIEWER_ALL_ORDERS = " +
+         (all_orders ? "true" : "false") + ";\n" + shader_library_source();
+}
+
 }  // namespace
 
-std::string scene_fragment_source(const ShaderData& data, bool sky_view, SceneMethod method) {
+std::string scene_fragment_source(const ShaderData& data, bool sky_view, SceneMethod method, bool all_orders) {
   const char* define = method == SceneMethod::seed       ? "#define VIEWER_METHOD_SEED\n"
                        : method == SceneMethod::raymarch ? "#define VIEWER_METHOD_RAYMARCH\n"
                                                          : "";
-  return "#version 410 core\n" + data.defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") + define +
-         shader_library_source() + methods_glsl_source() + kSceneMain;
+  return library_head(data, all_orders, std::string(sky_view ? "#define VIEWER_SKY_VIEW\n" : "") + define) +
+         methods_glsl_source() + kSceneMain;
 }
 
 SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height,
-                             SceneMethod method)
+                             SceneMethod method, bool all_orders)
     : luts_(&luts),
       data_(shader_data(luts)),
       atmosphere_(data_, format),
-      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false, method),
+      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false, method, all_orders),
                std::string("atmolut-viewer scene, ") + name_of(method)) {
   if (sky_view_width > 0 && method != SceneMethod::lut)
     throw Error(std::string("the sky-view table serves the lut method, not ") + name_of(method));
   glGenVertexArrays(1, &vertex_array_);
   if (sky_view_width > 0) {
     sky_view_program_ = std::make_unique<gl::GlProgram>(gl::fullscreen_triangle_vertex_source(),
-                                                        scene_fragment_source(data_, true), "atmolut-viewer scene, sky view");
+                                                        scene_fragment_source(data_, true, method, all_orders),
+                                                        "atmolut-viewer scene, sky view");
     table_program_ = std::make_unique<gl::GlProgram>(
-        gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
+        gl::fullscreen_triangle_vertex_source(), library_head(data_, all_orders) + kSkyViewMain,
         "atmolut-viewer sky-view table");
     table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 3);
     table_->bind_textures(kSkyViewUnit);
@@ -160,7 +168,7 @@ float SceneRenderer::irradiance_top_m() const { return float(luts_->params().thi
 
 void SceneRenderer::draw_irradiance_table() {
   const gl::GlProgram program(gl::fullscreen_triangle_vertex_source(),
-                              "#version 410 core\n" + data_.defines + shader_library_source() + kIrradianceMain,
+                              library_head(data_, true) + kIrradianceMain,
                               "atmolut-viewer irradiance table");
   irradiance_ = std::make_unique<gl::detail::FloatTarget>(kIrradianceWidth, kIrradianceHeight, 1);
   GLint target = 0, viewport[4];

@@ -22,7 +22,8 @@ namespace atmolut::viewer {
 // "#version 410 core", the set's defines, shader_library_source(), the comparison methods
 // (shaders/methods/) and the scene's main for `method`; with sky_view, the main that reads the
 // frame's sky-view table.
-std::string scene_fragment_source(const ShaderData& data, bool sky_view = false, SceneMethod method = SceneMethod::lut);
+std::string scene_fragment_source(const ShaderData& data, bool sky_view = false, SceneMethod method = SceneMethod::lut,
+                                  bool all_orders = true);
 
 // Linear radiance, RGBA floats, row 0 at the top; alpha 1 where the view hits the ground.
 struct LinearImage {
@@ -38,9 +39,11 @@ class SceneRenderer {
   // camera in space the per-pixel evaluation.
   // `method`: the light along each view from the tables (lut), or single scattering by the seed
   // paper's loops or the ray-march (scene.h); the sky-view table serves the lut method only
-  // (Error otherwise).
+  // (Error otherwise). all_orders false: the tables' light along a view is single scattering
+  // alone (the surfaces' sky irradiance keeps every order).
   explicit SceneRenderer(const LutSet& luts, ShaderTextureFormat format = ShaderTextureFormat::float32,
-                         int sky_view_width = 0, int sky_view_height = 0, SceneMethod method = SceneMethod::lut);
+                         int sky_view_width = 0, int sky_view_height = 0, SceneMethod method = SceneMethod::lut,
+                         bool all_orders = true);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
