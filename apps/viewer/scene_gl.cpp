@@ -270,4 +270,9 @@ std::vector<SceneRenderer::FrameTime> SceneRenderer::time_frames(const ViewPrese
   return times;
 }
 
+void SceneRenderer::render_into(const gl::detail::FloatTarget& target, const ViewPreset& view) {
+  target.bind();
+  draw(view, target.width(), target.height());
+}
+
 }  // namespace atmolut::viewer

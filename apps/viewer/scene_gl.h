@@ -56,6 +56,8 @@ class SceneRenderer {
     double gpu_ms, wall_ms;
   };
   std::vector<FrameTime> time_frames(const ViewPreset& view, int width, int height, int frames);
+  // One frame into attachment 0 of `target` (the window's frame), left bound, not read back.
+  void render_into(const gl::detail::FloatTarget& target, const ViewPreset& view);
 
  private:
   void draw(const ViewPreset& view, int width, int height);
