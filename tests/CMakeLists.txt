@@ -51,6 +51,13 @@ if(TARGET atmolut::gl)
     ENVIRONMENT "MESA_GL_VERSION_OVERRIDE=4.1;MESA_GLSL_VERSION_OVERRIDE=410;EGL_PLATFORM=surfaceless")
 endif()
 
+# atmolut-viewer's GL-free window parts: the camera.
+if(TARGET atmolut_viewer_controls)
+  add_executable(atmolut_viewer_unit_tests test_camera.cpp)
+  target_link_libraries(atmolut_viewer_unit_tests PRIVATE atmolut_viewer_controls GTest::gtest_main atmolut_warnings)
+  gtest_discover_tests(atmolut_viewer_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
 # The shared GLSL compiles as one GLSL 4.10 fragment shader, in ATMOLUT_GLSL_FILES' order
 # (shaders/CMakeLists.txt), plain and with ATMO_MANUAL_FILTER.
 find_program(GLSLANG_VALIDATOR glslangValidator)

@@ -12,6 +12,11 @@ target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut::reference PRIVATE PkgConfig::EPOXY PkgConfig::VIEWER_OIIO
   atmolut_warnings)
 
+# The window's GL-free parts (the camera): the unit tests take them without a window system.
+add_library(atmolut_viewer_controls STATIC camera.cpp)
+target_include_directories(atmolut_viewer_controls PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atmolut_viewer_controls PUBLIC atmolut::atmolut Threads::Threads PRIVATE atmolut_warnings)
+
 add_executable(atmolut_viewer main.cpp)
 set_target_properties(atmolut_viewer PROPERTIES OUTPUT_NAME atmolut-viewer)
 target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_core atmolut::exr CLI11::CLI11 atmolut_warnings)
