@@ -51,9 +51,9 @@ if(TARGET atmolut::gl)
     ENVIRONMENT "MESA_GL_VERSION_OVERRIDE=4.1;MESA_GLSL_VERSION_OVERRIDE=410;EGL_PLATFORM=surfaceless")
 endif()
 
-# atmolut-viewer's GL-free window parts: the camera.
+# atmolut-viewer's GL-free window parts: the camera, the atmosphere edits, the bake worker.
 if(TARGET atmolut_viewer_controls)
-  add_executable(atmolut_viewer_unit_tests test_camera.cpp)
+  add_executable(atmolut_viewer_unit_tests test_camera.cpp test_bake_worker.cpp)
   target_link_libraries(atmolut_viewer_unit_tests PRIVATE atmolut_viewer_controls GTest::gtest_main atmolut_warnings)
   gtest_discover_tests(atmolut_viewer_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

@@ -12,8 +12,9 @@ target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut::reference PRIVATE PkgConfig::EPOXY PkgConfig::VIEWER_OIIO
   atmolut_warnings)
 
-# The window's GL-free parts (the camera): the unit tests take them without a window system.
-add_library(atmolut_viewer_controls STATIC camera.cpp)
+# The window's GL-free parts (the camera, the panel's atmosphere edits, the bake worker): the
+# unit tests take them without a window system.
+add_library(atmolut_viewer_controls STATIC camera.cpp atmosphere_edits.cpp bake_worker.cpp)
 target_include_directories(atmolut_viewer_controls PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atmolut_viewer_controls PUBLIC atmolut::atmolut Threads::Threads PRIVATE atmolut_warnings)
 
