@@ -12,12 +12,14 @@
 namespace atmolut::cli {
 
 namespace display_glsl {
+namespace {  // internal linkage: several files of one program include display.h (the viewer's)
 using namespace glm;
 #define DISPLAY_CPP
 #define IN(x) const x&
 #include "display.glsl"
 #undef IN
 #undef DISPLAY_CPP
+}  // namespace
 }  // namespace display_glsl
 
 // The 8-bit sRGB code of a pixel (x, y) of radiance divided by the solar colour.
