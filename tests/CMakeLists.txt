@@ -41,8 +41,9 @@ if(TARGET atmolut::gl)
   target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/gl)  # render_target.h
   target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
     atmolut_warnings)
-  if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet
-    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp)
+  if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet, its display pass against display.h
+    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp test_viewer_display.cpp)
+    target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/common)
     target_link_libraries(atmolut_gl_tests PRIVATE atmolut_viewer_core)
   endif()
   # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.

@@ -5,8 +5,9 @@ find_package(PkgConfig REQUIRED)
 # pkg-config rather than OpenImageIOConfig.cmake (apps/CMakeLists.txt says why).
 pkg_check_modules(VIEWER_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
-# The scene and its screenshots as a library too: the GL tests render through it.
-add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp benchmark.cpp)
+# The scene, its screenshots and the window's display pass as a library too: the GL tests
+# render through it.
+add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp benchmark.cpp display_gl.cpp)
 target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/gl ${PROJECT_SOURCE_DIR}/apps/common)
 target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut::reference PRIVATE PkgConfig::EPOXY PkgConfig::VIEWER_OIIO
