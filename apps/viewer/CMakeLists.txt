@@ -1,5 +1,5 @@
-# atmolut-viewer: headless for now (EGL surfaceless through atmolut::gl). Added by the top level
-# where atmolut::gl is built.
+# atmolut-viewer: headless screenshots (EGL surfaceless through atmolut::gl) and, where GLFW and
+# Dear ImGui are found, the window mode. Added by the top level where atmolut::gl is built.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 # pkg-config rather than OpenImageIOConfig.cmake (apps/CMakeLists.txt says why).
@@ -32,3 +32,33 @@ atmolut_embed_text(${CMAKE_CURRENT_BINARY_DIR}/generated/display_glsl.h atmolut:
 atmolut_embed_text(${CMAKE_CURRENT_BINARY_DIR}/generated/methods_glsl.h atmolut::viewer methods_glsl_source
   ${PROJECT_SOURCE_DIR}/shaders/methods/atmolut_methods.glsl)
 target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# ---- the window mode: GLFW 3.3 and Dear ImGui, whose GLFW and OpenGL 3 backends Debian ships as
+# sources (libimgui-dev: the examples' backends, their headers under imgui/backends).
+find_package(glfw3 3.3 CONFIG QUIET)
+pkg_check_modules(VIEWER_IMGUI QUIET IMPORTED_TARGET imgui)
+find_path(ATMOLUT_IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends
+  DOC "folder with Dear ImGui's imgui_impl_glfw.cpp and imgui_impl_opengl3.cpp")
+find_path(ATMOLUT_IMGUI_BACKEND_HEADERS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends
+  DOC "folder with Dear ImGui's imgui_impl_glfw.h and imgui_impl_opengl3.h")
+if(NOT TARGET glfw OR NOT VIEWER_IMGUI_FOUND OR NOT ATMOLUT_IMGUI_BACKEND_SOURCES OR NOT ATMOLUT_IMGUI_BACKEND_HEADERS)
+  message(STATUS "atmolut: GLFW 3.3, Dear ImGui or its GLFW and OpenGL 3 backend sources not found "
+                 "(scripts/setup.sh installs them): atmolut-viewer is built without its window mode")
+  return()
+endif()
+
+# The two backends from their system path, as they are (no warnings of ours). The OpenGL 3 one
+# loads its GL functions itself (imgui_impl_opengl3_loader.h); our code loads through epoxy.
+add_library(atmolut_imgui_backends STATIC ${ATMOLUT_IMGUI_BACKEND_SOURCES}/imgui_impl_glfw.cpp
+  ${ATMOLUT_IMGUI_BACKEND_SOURCES}/imgui_impl_opengl3.cpp)
+target_include_directories(atmolut_imgui_backends SYSTEM PUBLIC ${ATMOLUT_IMGUI_BACKEND_HEADERS})
+target_link_libraries(atmolut_imgui_backends PUBLIC PkgConfig::VIEWER_IMGUI glfw PRIVATE ${CMAKE_DL_LIBS})
+
+add_library(atmolut_viewer_window STATIC window.cpp window_panel.cpp)
+target_include_directories(atmolut_viewer_window PRIVATE ${PROJECT_SOURCE_DIR}/gl  # render_target.h
+  ${PROJECT_SOURCE_DIR}/apps/common)  # display.h
+target_link_libraries(atmolut_viewer_window PUBLIC atmolut_viewer_core atmolut_viewer_controls
+  PRIVATE atmolut_imgui_backends PkgConfig::EPOXY atmolut_warnings)
+target_compile_definitions(atmolut_viewer PRIVATE ATMOLUT_VIEWER_WINDOW)
+target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_window)

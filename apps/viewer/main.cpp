@@ -1,10 +1,11 @@
 // atmolut-viewer: the baked atmosphere over the ground sphere, sampled per pixel by the shared
-// GLSL. This slice is headless: --screenshot renders one view on an EGL surfaceless context and
-// exits (the window, the UI and the scene's objects come later).
+// GLSL. --screenshot renders one view on an EGL surfaceless context and exits; without it the
+// window opens (window.h, where GLFW and Dear ImGui were found at build time).
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -18,6 +19,9 @@
 #include "benchmark.h"
 #include "image_io.h"
 #include "scene_gl.h"
+#ifdef ATMOLUT_VIEWER_WINDOW
+#include "window.h"
+#endif
 
 using namespace atmolut;
 
@@ -28,6 +32,8 @@ struct Options {
   std::string exposure = "10", method = "lut", scattering = "multiple";
   bool benchmark = false;
   int frames = 0;
+  int quit_after_frames = 0;
+  bool rebake_test = false;
 };
 
 void parse_size(const std::string& text, int& width, int& height, const char* option = "--size") {
@@ -53,14 +59,40 @@ std::optional<double> parse_exposure(const std::string& text) {
   return e;
 }
 
-// The atmosphere: a baked folder, a configuration, a preset, or the view's own (seed-scene's).
-LutSet load_atmosphere(const Options& o) {
-  if (!o.luts_dir.empty()) return load_lut_set(o.luts_dir);
-  if (!o.config_path.empty()) return bake(load_params_file(o.config_path));
+// The atmosphere's parameters from a configuration, a preset, or the view's own (seed-scene's).
+AtmosphereParams atmosphere_params(const Options& o) {
+  if (!o.config_path.empty()) return load_params_file(o.config_path);
   std::string name = o.preset_name;
   if (name.empty()) name = view_preset(o.view, preset("earth")).atmosphere;
-  return bake(preset(name.empty() ? "earth" : name));
+  return preset(name.empty() ? "earth" : name);
 }
+
+// The atmosphere: a baked folder, or the parameters baked.
+LutSet load_atmosphere(const Options& o) {
+  if (!o.luts_dir.empty()) return load_lut_set(o.luts_dir);
+  return bake(atmosphere_params(o));
+}
+
+#ifdef ATMOLUT_VIEWER_WINDOW
+// The window: a baked folder is loaded here, parameters are baked by the window on its worker.
+int open_window(const Options& o, int width, int height, std::optional<double> exposure, viewer::SceneMethod method) {
+  std::unique_ptr<LutSet> luts;
+  if (!o.luts_dir.empty()) luts = std::make_unique<LutSet>(load_lut_set(o.luts_dir));
+  const AtmosphereParams params = luts ? luts->params() : atmosphere_params(o);
+  viewer::WindowOptions w;
+  w.width = width;
+  w.height = height;
+  w.title = "atmolut-viewer: " + o.view;
+  w.exposure = exposure;
+  w.method = method;
+  w.all_orders = o.scattering == "multiple";
+  if (!o.sky_view.empty()) parse_size(o.sky_view, w.sky_view_width, w.sky_view_height, "--sky-view");
+  w.sky_view = !o.sky_view.empty();
+  w.quit_after_frames = o.quit_after_frames;
+  w.rebake_test = o.rebake_test;
+  return viewer::run_window(params, std::move(luts), view_preset(o.view, params), w);
+}
+#endif
 
 int run(const Options& o) {
   int width = 0, height = 0;
@@ -84,11 +116,16 @@ int run(const Options& o) {
     viewer::run_benchmark(luts, view_preset(o.view, luts.params()), b, std::cout);
     return 0;
   }
-  if (o.screenshot.empty()) {
-    std::fprintf(stderr, "atmolut-viewer: the window mode is not built yet; --screenshot FILE renders headless\n");
-    return 2;
-  }
   set_file_threads(int(std::max(1u, std::thread::hardware_concurrency())));
+  if (o.screenshot.empty()) {
+#ifdef ATMOLUT_VIEWER_WINDOW
+    return open_window(o, width, height, exposure, method);
+#else
+    std::fprintf(stderr, "atmolut-viewer: the window mode is not built (GLFW or Dear ImGui was not found); "
+                         "--screenshot FILE renders headless\n");
+    return 2;
+#endif
+  }
   const LutSet luts = load_atmosphere(o);
   const ViewPreset view = view_preset(o.view, luts.params());
   const gl::GlContext context;
@@ -138,6 +175,11 @@ int main(int argc, char** argv) {
   app.add_flag("--benchmark", o.benchmark,
                "render the view by every method (--frames each, default 5) headless and print ms per frame and "
                "the ratios");
+  app.add_option("--quit-after-frames", o.quit_after_frames, "window: exit 0 after N frames of the scene (for tests)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--rebake-test", o.rebake_test,
+               "window: two parameter changes in a row once the scene is up (the second cancels the first's "
+               "bake); --quit-after-frames counts from the second set's arrival (for tests)");
   app.add_option("--sky-view", o.sky_view,
                  "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
                  "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");
