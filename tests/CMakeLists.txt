@@ -59,6 +59,30 @@ if(TARGET atmolut_viewer_controls)
   gtest_discover_tests(atmolut_viewer_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 
+# atmolut-viewer's window under Xvfb (Mesa's llvmpipe through GLX, held to 4.1 like the GL
+# tests): it opens, draws a few frames and exits 0; and a re-bake swapped in while it runs (two
+# parameter changes, the second made while the first bakes), with small tables to be quick.
+if(TARGET atmolut_viewer_window)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    set(viewer_small_config ${CMAKE_CURRENT_BINARY_DIR}/viewer_small_tables.json)
+    file(WRITE ${viewer_small_config} [=[{"preset": "earth", "luts": {"transmittance": {"mu": 64, "r": 32},
+ "scattering": {"nu": 2, "mu_s": 8, "mu": 32, "r": 8}, "irradiance": {"mu_s": 16, "r": 4}}}
+]=])
+    add_test(NAME viewer.window.frames
+      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:atmolut_viewer> --preset earth --view ground-noon --size 320x180
+              --quit-after-frames 5)
+    add_test(NAME viewer.window.rebake
+      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:atmolut_viewer> --config ${viewer_small_config} --view sunset
+              --size 160x90 --quit-after-frames 3 --rebake-test)
+    # One X server at a time: two `xvfb-run -a` starting together can pick the same display.
+    set_tests_properties(viewer.window.frames viewer.window.rebake PROPERTIES LABELS gl TIMEOUT 300
+      RESOURCE_LOCK xvfb ENVIRONMENT "MESA_GL_VERSION_OVERRIDE=4.1;MESA_GLSL_VERSION_OVERRIDE=410")
+  else()
+    message(STATUS "atmolut: xvfb-run not found: the viewer's window tests are not registered")
+  endif()
+endif()
+
 # The shared GLSL compiles as one GLSL 4.10 fragment shader, in ATMOLUT_GLSL_FILES' order
 # (shaders/CMakeLists.txt), plain and with ATMO_MANUAL_FILTER.
 find_program(GLSLANG_VALIDATOR glslangValidator)
