@@ -41,9 +41,13 @@ void timing_section(const PanelState& s) {
 bool sun_and_display_section(PanelState& s, Camera& camera) {
   if (!ImGui::CollapsingHeader("Sun and display", ImGuiTreeNodeFlags_DefaultOpen)) return false;
   double zenith = camera.view().sun_zenith_deg, azimuth = camera.view().sun_azimuth_deg;
-  const bool moved_zenith = slider("sun zenith (deg)", zenith, 0.0, 180.0, "%.2f");
+  // Up to the set's baked range: below it the tables hold the deepest sun's light (a glow that
+  // would not fade), so the slider stops there.
+  const double max_zenith = s.base.scene.max_sun_zenith_deg;
+  const bool moved_zenith = slider("sun zenith (deg)", zenith, 0.0, max_zenith, "%.2f");
   tooltip("The sun's angle from the camera's local zenith; 90 is the horizon.\n"
-          "The sun stays fixed as the camera moves.");
+          "The sun stays fixed as the camera moves. The slider ends at the set's baked\n"
+          "range (scene.max_sun_zenith_deg).");
   const bool moved_azimuth = slider("sun azimuth (deg)", azimuth, -180.0, 180.0, "%.1f");
   tooltip("From the view's forward azimuth towards its right: 0 ahead, 180 behind.");
   if (moved_zenith || moved_azimuth) camera.set_sun(zenith, azimuth);
