@@ -51,11 +51,14 @@ vec3 atmo_sun_irradiance(float altitude_m, float mu_s) {
 // Times the view's transmittance, it is what a camera sees of the sun.
 vec3 atmo_sun_disk_radiance(vec3 view, vec3 sun) {
   float sin_r = sin(atmo.sun_angular_radius);
-  float rho = length(cross(view, sun)) / sin_r;
-  if (dot(view, sun) <= 0.0f || rho >= 1.0f) return vec3(0.0f);
-  float mu_disk = sqrt(1.0f - rho * rho);
+  vec3 across = cross(view, sun);
+  float rho2 = dot(across, across) / (sin_r * sin_r);
+  // mu_disk^a as (mu_disk^2)^(a/2): one log for the three channels; 0 off the disk (and
+  // behind the viewer) by the select, as a SIMD rasteriser runs every branch anyway.
+  float mu2 = dot(view, sun) > 0.0f && rho2 < 1.0f ? 1.0f - rho2 : 0.0f;
   vec3 a = atmo.sun_limb_darkening;
-  return atmo.solar_irradiance * (a + vec3(2.0f)) / (2.0f * ATMO_PI * sin_r * sin_r) * pow(vec3(mu_disk), a);
+  vec3 shape = mu2 > 0.0f ? exp2((0.5f * log2(mu2)) * a) : vec3(0.0f);
+  return atmo.solar_irradiance * (a + vec3(2.0f)) / (2.0f * ATMO_PI * sin_r * sin_r) * shape;
 }
 
 // Skylight on a horizontal surface at altitude h (every baked order).
