@@ -42,7 +42,7 @@ if(TARGET atmolut::gl)
   target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
     atmolut_warnings)
   if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet
-    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp)
+    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp test_viewer_objects.cpp)
     target_link_libraries(atmolut_gl_tests PRIVATE atmolut_viewer_core)
   endif()
   # Listed from the sources at configure time: gtest_discover_tests would split ENVIRONMENT's list.

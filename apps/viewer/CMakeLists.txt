@@ -2,17 +2,39 @@
 # where atmolut::gl is built.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)  # Debian's shared libtinygltf (its implementation compiled once)
 # pkg-config rather than OpenImageIOConfig.cmake (apps/CMakeLists.txt says why).
 pkg_check_modules(VIEWER_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# The GL-free part: glTF objects, the albedo map, the generated assets' makers.
+add_library(atmolut_viewer_objects STATIC objects.cpp albedo_map.cpp assets/procedural.cpp)
+target_include_directories(atmolut_viewer_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atmolut_viewer_objects PUBLIC atmolut::atmolut PRIVATE TinyGLTF::TinyGLTF PkgConfig::VIEWER_OIIO
+  atmolut_warnings)
+
+# The generated assets, made at build time into the build tree: the viewer's defaults.
+add_executable(atmolut_make_assets assets/make_assets.cpp)
+set_target_properties(atmolut_make_assets PROPERTIES OUTPUT_NAME atmolut-make-assets)
+target_link_libraries(atmolut_make_assets PRIVATE atmolut_viewer_objects CLI11::CLI11 atmolut_warnings)
+set(ATMOLUT_VIEWER_ASSET_DIR ${CMAKE_CURRENT_BINARY_DIR}/assets)
+set(viewer_assets ${ATMOLUT_VIEWER_ASSET_DIR}/albedo.png ${ATMOLUT_VIEWER_ASSET_DIR}/mountain.gltf
+  ${ATMOLUT_VIEWER_ASSET_DIR}/mountain.bin ${ATMOLUT_VIEWER_ASSET_DIR}/sphere.gltf ${ATMOLUT_VIEWER_ASSET_DIR}/sphere.bin)
+add_custom_command(OUTPUT ${viewer_assets}
+  COMMAND atmolut_make_assets ${ATMOLUT_VIEWER_ASSET_DIR}
+  DEPENDS atmolut_make_assets
+  COMMENT "atmolut-viewer: generating its albedo map and glTF objects")
+add_custom_target(atmolut_viewer_assets ALL DEPENDS ${viewer_assets})
 
 # The scene and its screenshots as a library too: the GL tests render through it.
 add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp)
 target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/gl ${PROJECT_SOURCE_DIR}/apps/common)
-target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl PRIVATE PkgConfig::EPOXY PkgConfig::VIEWER_OIIO
-  atmolut_warnings)
+target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut_viewer_objects PRIVATE PkgConfig::EPOXY
+  PkgConfig::VIEWER_OIIO atmolut_warnings)
 
 add_executable(atmolut_viewer main.cpp)
 set_target_properties(atmolut_viewer PROPERTIES OUTPUT_NAME atmolut-viewer)
 target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_core atmolut::exr CLI11::CLI11 atmolut_warnings)
+add_dependencies(atmolut_viewer atmolut_viewer_assets)
 install(TARGETS atmolut_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${viewer_assets} DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/viewer)
