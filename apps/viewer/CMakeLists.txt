@@ -26,7 +26,7 @@ add_custom_command(OUTPUT ${viewer_assets}
 add_custom_target(atmolut_viewer_assets ALL DEPENDS ${viewer_assets})
 
 # The scene and its screenshots as a library too: the GL tests render through it.
-add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp)
+add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp objects_gl.cpp)
 target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/gl ${PROJECT_SOURCE_DIR}/apps/common)
 target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut_viewer_objects PRIVATE PkgConfig::EPOXY
