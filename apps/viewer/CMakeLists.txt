@@ -38,3 +38,19 @@ target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_core atmolut::exr CL
 add_dependencies(atmolut_viewer atmolut_viewer_assets)
 install(TARGETS atmolut_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${viewer_assets} DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/viewer)
+
+# The display rule's GLSL (apps/common/display.glsl, which display.h compiles as C++) as a string
+# for the window's display pass: one source for the window and the written PNGs.
+set(ATMOLUT_DISPLAY_GLSL ${PROJECT_SOURCE_DIR}/apps/common/display.glsl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ATMOLUT_DISPLAY_GLSL})
+file(READ ${ATMOLUT_DISPLAY_GLSL} ATMOLUT_DISPLAY_GLSL_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/display_glsl.h CONTENT
+"// Generated from apps/common/display.glsl by apps/viewer/CMakeLists.txt; do not edit.
+#pragma once
+namespace atmolut::viewer {
+inline const char* display_glsl_source() {
+  return R\"atmoglsl(@ATMOLUT_DISPLAY_GLSL_TEXT@)atmoglsl\";
+}
+}  // namespace atmolut::viewer
+" @ONLY)
+target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
