@@ -408,7 +408,8 @@ ObjectHit ObjectGeometry::intersect(const glm::dvec3& origin, const glm::dvec3& 
       best.distance = t;
       best.normal = glm::normalize((1.0 - u - v) * w.normals[i0] + u * w.normals[i1] + v * w.normals[i2]);
       glm::dvec3 face = glm::normalize(glm::cross(w.positions[i1] - w.positions[i0], w.positions[i2] - w.positions[i0]));
-      best.face_normal = glm::dot(face, direction) > 0.0 ? -face : face;
+      best.front_face = glm::dot(face, direction) < 0.0;
+      best.face_normal = best.front_face ? face : -face;
       best.albedo = w.albedo;
     }
   }

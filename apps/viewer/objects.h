@@ -95,6 +95,7 @@ struct ObjectHit {
   double distance = -1.0;   // from the ray's origin (< 0: none)
   glm::dvec3 normal{0.0};   // unit, world space: the vertex normals interpolated (the shading normal)
   glm::dvec3 face_normal{0.0};  // unit, the triangle's own, towards the ray's side
+  bool front_face = true;       // the ray sees the triangle's counter-clockwise side (GL's front)
   Rgb albedo{0.0};
 };
 

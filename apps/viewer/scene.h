@@ -8,6 +8,8 @@
 #include <atmolut/lut_set.h>
 #include <atmolut/views.h>
 
+#include "objects.h"
+
 namespace atmolut::viewer {
 
 // The shader's uniforms: camera-relative directions and the camera's altitude, never a world
@@ -29,8 +31,20 @@ inline constexpr double kHitDistancePad = 1e-4;
 
 struct ScenePixel {
   Rgb radiance{0.0};         // in the set's units (solar irradiance applied)
-  bool ground = false;       // the view hits the ground sphere
-  double hit_distance = -1;  // metres from the camera to the ground (< 0: none)
+  bool ground = false;       // the view hits a surface: the ground sphere or an object
+  bool object = false;       // that surface is an object's
+  double hit_distance = -1;  // metres from the camera to the surface (< 0: none)
+  double shadowed_m = 0.0;   // metres of the view in the objects' shadow
+  double lit = 1.0;          // 0 where the objects hide the sun from the surface point (exact: 0 or 1)
+};
+
+// The CPU's scene beyond the bare ground sphere: the content (which must outlive it) and its
+// objects' triangles in world space, the exact reference of the GL path.
+struct CpuScene {
+  CpuScene(const SceneContent& c, double bottom_radius) : content(&c), geometry(c.objects, bottom_radius) {}
+  const SceneContent* content;
+  ObjectGeometry geometry;
+  bool shadows = true;  // the objects cast their shadow
 };
 
 // Distance along a unit direction from the camera at `position` (planet-centred) to the ground
@@ -41,9 +55,21 @@ double ground_distance(const glm::dvec3& position, const glm::dvec3& direction, 
 // ground, altitude 0, mu_s there) over pi.
 Rgb ground_radiance(const LutSet& luts, double mu_s);
 
+// The irradiance a Lambertian surface at radius r receives: the sun's (the disk's transmittance
+// from r at the zenith cosine mu_s, times the disk-averaged max(cos, 0) for the normal's cosine
+// n_sun to the sun, times `lit`) and the sky's (the horizontal surface's, times (1 + n_zenith) / 2
+// for a normal at cosine n_zenith to the zenith: Bruneton 2017's approximation). For the ground
+// (n_sun = mu_s, n_zenith = 1) the sum is sun_irradiance + sky_irradiance.
+Rgb surface_irradiance(const LutSet& luts, double r, double mu_s, double n_sun, double n_zenith, double lit);
+
 // One pixel in C++: the ground (its shading through the aerial perspective to it, L = T surface
 // + in-scatter, luts.sky with max_distance the padded hit distance) or the sky (luts.sky) with
-// the sun's disk (sun_disk_radiance in physics.h times the view's transmittance).
-ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py);
+// the sun's disk (sun_disk_radiance in physics.h times the view's transmittance). With a scene:
+// the nearest of the ground and the objects (the exact ray-mesh hit), each surface lit where an
+// exact shadow ray towards the sun leaves the objects, and from the view's light, for each
+// interval [a, b] of it in the objects' shadow (the exact intervals), T(0, a) times the single
+// scattering of [a, b] seen from a removed (luts.sky from the point a, include_multiple false).
+ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
+                     const CpuScene* scene = nullptr);
 
 }  // namespace atmolut::viewer

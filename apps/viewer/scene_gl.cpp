@@ -6,6 +6,7 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "objects_gl.h"
 #include "render_target.h"
 #include "scene.h"
 
@@ -40,40 +41,127 @@ float viewer_ground_distance(float h, vec3 up, vec3 view) {
   return atmo_rho2(h) / (-r * mu + atmo_safe_sqrt(-h_l * (2.0f * atmo.bottom_radius + h_l)));
 }
 
+// The view's segment from the point `start_m` along it (0: the camera), cut at max_distance_m
+// from there (< 0: to the top or the ground): atmo_segment_from_vectors at the camera (the same
+// operations, so the same bits), else its cosines carried along the ray (Bruneton's formulas,
+// the altitude from r_d^2 - R_g^2 without cancellation; l = r sin_mu and sun_across do not
+// change along it).
+AtmoSegment viewer_segment_along(float h, vec3 up, vec3 view, vec3 sun, float start_m, float max_distance_m) {
+  vec3 across = cross(view, cross(up, view));
+  float sin_mu = length(across);
+  float sun_across = sin_mu > 0.0f ? dot(across, sun) / sin_mu : 0.0f;
+  float mu = dot(up, view);
+  float mu_s = dot(up, sun);
+  float nu = dot(view, sun);
+  if (start_m > 0.0f) {
+    float r = atmo.bottom_radius + h;
+    AtmoPoint p = atmo_point_at(r, h, mu, start_m);
+    sin_mu *= r / p.r;
+    mu = atmo_mu_at(r, mu, start_m, p.r);
+    mu_s = atmo_mu_s_at(r, mu_s, nu, start_m, p.r);
+    h = p.h;
+  }
+  return atmo_segment(h, mu, sin_mu, mu_s, nu, sun_across, max_distance_m);
+}
+
+// The average of max(cos, 0) over the sun's disk for a surface whose normal makes cosine c with
+// the sun (atmo_sun_irradiance's factor, for any normal): 0 below -alpha, c above alpha.
+float viewer_disk_cos_factor(float c) {
+  float alpha = atmo.sun_angular_radius;
+  return c < -alpha ? 0.0f : (c > alpha ? c : (c + alpha) * (c + alpha) / (4.0f * alpha));
+}
+
 void main() {
   vec2 ndc = gl_FragCoord.xy / viewer_size * 2.0f - vec2(1.0f);
   vec4 near_point = viewer_inverse_view_projection * vec4(ndc, -1.0f, 1.0f);
   vec4 far_point = viewer_inverse_view_projection * vec4(ndc, 1.0f, 1.0f);
   vec3 view = normalize(far_point.xyz / far_point.w - near_point.xyz / near_point.w);
   float h = max(viewer_altitude_m, 0.0f);
-  float d = viewer_ground_distance(h, viewer_up, view);
+  float r = atmo.bottom_radius + h;
+  float mu = atmo_clamp_cosine(dot(viewer_up, view));
+  float d_ground = viewer_ground_distance(h, viewer_up, view);
+  // The nearest surface: an object of the G-buffer where it is nearer than the ground.
+#ifdef VIEWER_HAS_OBJECTS
+  vec4 object = texelFetch(viewer_object_geometry, ivec2(gl_FragCoord.xy), 0);
+#else
+  vec4 object = vec4(-1.0f);
+#endif
+  bool on_object = object.x > 0.0f && (d_ground < 0.0f || object.x < d_ground);
+  float d = on_object ? object.x : d_ground;
+  bool surface = d >= 0.0f;
+  // The objects' shadow along the view: [a, b] within the view's end (the surface, or the top;
+  // from space a bound past the atmosphere's far side).
+  float t_end = surface ? d : (h <= atmo.thickness ? atmo_distance_to_top(r, h, mu) : r + atmo.top_radius);
+  vec2 shadow = viewer_shadow_interval(view, t_end);
+  bool shadowed = shadow.y > shadow.x;
+  vec3 transmittance = vec3(1.0f);
+  vec3 radiance = vec3(0.0f);
+  vec3 removed = vec3(0.0f);
+  int first_part = 0;
 #ifdef VIEWER_SKY_VIEW
   // The frame's sky-view table gives the light of the whole view, to the top or to the ground
-  // (a camera in the atmosphere); the transmittance per pixel.
-  vec3 radiance = atmo_sky_from_view_table(viewer_sky_rest, viewer_sky_mie, h, viewer_up, view, viewer_sun);
-  float r_c = atmo.bottom_radius + h;
-  float mu_c = atmo_clamp_cosine(dot(viewer_up, view));
-  vec3 transmittance = atmo_transmittance_along(r_c, h, mu_c, d >= 0.0f ? d : atmo_distance_to_top(r_c, h, mu_c),
-                                                d >= 0.0f);
-#else
-  // One call site of the segment's radiance for the ground and the sky: a SIMD software
-  // rasteriser runs both sides of a branch, so two (atmo_radiance_to_point on the ground,
-  // atmo_sky_radiance in the sky) would cost twice. The bodies of those two functions: the
-  // segment to the (padded) hit on the ground, the whole view in the sky.
-  float max_distance = d >= 0.0f ? d * (1.0f + viewer_hit_pad) : -1.0f;
-  AtmoSegment seg = atmo_segment_from_vectors(h, viewer_up, view, viewer_sun, max_distance);
-  vec3 transmittance;
-  vec3 radiance = atmo_segment_radiance(seg, true, transmittance);
+  // (a camera in the atmosphere); the transmittance per pixel. An object cuts the view short:
+  // its pixels take part 0 below.
+  radiance = atmo_sky_from_view_table(viewer_sky_rest, viewer_sky_mie, h, viewer_up, view, viewer_sun);
+  transmittance = atmo_transmittance_along(r, h, mu, d_ground >= 0.0f ? d_ground : atmo_distance_to_top(r, h, mu),
+                                           d_ground >= 0.0f);
+  first_part = on_object ? 0 : 1;
 #endif
-  if (d >= 0.0f) {
-    float r = atmo.bottom_radius + h;
-    float mu_s = atmo_mu_s_at(r, dot(viewer_up, viewer_sun), dot(view, viewer_sun), d, atmo.bottom_radius);
-    vec3 surface = viewer_albedo * (atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s)) / ATMO_PI;
-    radiance += transmittance * surface;
+  // One call site of the segment's radiance, in a loop over at most two parts: a SIMD software
+  // rasteriser runs both sides of a branch, so separate calls would each cost every pixel, while
+  // a loop stops where all its pixels are done. Part 0: the view's segment, all orders, to the
+  // (padded) ground hit (the table's whole ray), to the object (a segment cut short) or to the
+  // top. Part 1, where the view crosses the objects' shadow: single scattering of [a, b] seen
+  // from a, which the objects keep the sun from (its multiple scattering stays: the sky still
+  // lights the shadow). The view's light less T(0, a) times it is S_total - T(0,a) (S(a) -
+  // T(a,b) S(b)), which tends to S_total as b - a -> 0: no step at the shadow's edge.
+  int parts = shadowed ? 2 : 1;
+  for (int k = first_part; k < parts; ++k) {
+    bool whole = k == 0;
+    float max_distance = on_object ? d : (surface ? d * (1.0f + viewer_hit_pad) : -1.0f);
+    AtmoSegment seg = viewer_segment_along(h, viewer_up, view, viewer_sun, whole ? 0.0f : shadow.x,
+                                           whole ? max_distance : shadow.y - shadow.x);
+    vec3 part_transmittance;
+    vec3 light = atmo_segment_radiance(seg, whole, part_transmittance);
+    if (whole) {
+      radiance = light;
+      transmittance = part_transmittance;
+    } else {
+      removed = light;
+    }
+  }
+  if (shadowed) {
+    AtmoSegment to_a = viewer_segment_along(h, viewer_up, view, viewer_sun, 0.0f, shadow.x);
+    vec3 t_a = to_a.in_air ? atmo_transmittance_along(to_a.r, to_a.h, to_a.mu, to_a.air_m, to_a.ray_hits_ground) : vec3(1.0f);
+    radiance = max(radiance - t_a * removed, vec3(0.0f));
+  }
+  if (surface) {
+    // Lambertian: albedo (sun's irradiance at the point for its normal, where the objects leave
+    // it lit, + the sky's, Bruneton's (1 + n.zenith) / 2 for a tilted surface) / pi.
+    AtmoPoint p = atmo_point_at(r, h, mu, d);
+    float altitude = on_object ? max(p.h, 0.0f) : 0.0f;
+    float mu_s = atmo_mu_s_at(r, dot(viewer_up, viewer_sun), dot(view, viewer_sun), d,
+                              on_object ? p.r : atmo.bottom_radius);
+    vec3 zenith = normalize(viewer_up * r + view * d);
+    vec3 n = on_object ? vec3(object.y, object.z, object.w) : zenith;
+#ifdef VIEWER_HAS_OBJECTS
+    vec3 albedo = on_object ? texelFetch(viewer_object_surface, ivec2(gl_FragCoord.xy), 0).rgb
+                            : viewer_ground_albedo(zenith, viewer_albedo);
+    float lit = viewer_shadows_on
+                    ? 1.0f - viewer_shadow_occlusion(viewer_shadow_coords(view * d + n * viewer_shadow_normal_offset_m))
+                    : 1.0f;
+#else
+    vec3 albedo = viewer_ground_albedo(zenith, viewer_albedo);
+    float lit = 1.0f;
+#endif
+    vec3 sun_light = atmo.solar_irradiance * atmo_transmittance_to_sun(altitude, mu_s) *
+                     (viewer_disk_cos_factor(on_object ? dot(n, viewer_sun) : mu_s) * lit);
+    vec3 sky_light = atmo_sky_irradiance(altitude, mu_s) * (on_object ? 0.5f * (1.0f + dot(n, zenith)) : 1.0f);
+    radiance += transmittance * albedo * (sun_light + sky_light) / ATMO_PI;
   } else {
     radiance += transmittance * atmo_sun_disk_radiance(view, viewer_sun);
   }
-  viewer_color = vec4(radiance, d >= 0.0f ? 1.0f : 0.0f);
+  viewer_color = vec4(radiance, surface ? (on_object ? 2.0f : 1.0f) : 0.0f);
 }
 )";
 
@@ -90,23 +178,29 @@ void main() {
 )";
 
 constexpr int kSkyViewUnit = 14;  // the table's two texture units (the atmosphere's take 0 to 10)
+constexpr int kObjectUnit = 16;   // the objects' four (ObjectsGl::bind)
 
 }  // namespace
 
-std::string scene_fragment_source(const ShaderData& data, bool sky_view) {
-  return "#version 410 core\n" + data.defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") +
-         shader_library_source() + kSceneMain;
+std::string scene_fragment_source(const ShaderData& data, bool sky_view, const std::string& scene_defines) {
+  return "#version 410 core\n" + data.defines + scene_defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") +
+         shader_library_source() + objects_glsl() + kSceneMain;
 }
 
-SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height)
+SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height,
+                             const SceneContent* content)
     : luts_(&luts),
       data_(shader_data(luts)),
       atmosphere_(data_, format),
-      program_(gl::fullscreen_triangle_vertex_source(), scene_fragment_source(data_, false), "atmolut-viewer scene") {
+      program_(gl::fullscreen_triangle_vertex_source(),
+               scene_fragment_source(data_, false, content ? objects_defines(*content) : ""), "atmolut-viewer scene") {
   glGenVertexArrays(1, &vertex_array_);
+  const std::string scene_defines = content ? objects_defines(*content) : "";
+  if (content && !content->empty()) objects_ = std::make_unique<ObjectsGl>(*content, luts.params().bottom_radius);
   if (sky_view_width > 0) {
     sky_view_program_ = std::make_unique<gl::GlProgram>(gl::fullscreen_triangle_vertex_source(),
-                                                        scene_fragment_source(data_, true), "atmolut-viewer scene, sky view");
+                                                        scene_fragment_source(data_, true, scene_defines),
+                                                        "atmolut-viewer scene, sky view");
     table_program_ = std::make_unique<gl::GlProgram>(
         gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
         "atmolut-viewer sky-view table");
@@ -116,7 +210,10 @@ SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int
   gl::check_gl_error("atmolut-viewer: setting up");
 }
 
-SceneRenderer::~SceneRenderer() { glDeleteVertexArrays(1, &vertex_array_); }
+SceneRenderer::~SceneRenderer() {
+  objects_.reset();
+  glDeleteVertexArrays(1, &vertex_array_);
+}
 
 void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
   const FrameInputs f = frame_inputs(view, luts_->params(), width, height);
@@ -137,8 +234,10 @@ void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
     glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
   }
+  if (objects_) objects_->prepare(view, width, height);
   const unsigned p = sky_view ? sky_view_program_->id() : program_.id();
   atmosphere_.bind(p);
+  if (objects_) objects_->bind(p, kObjectUnit, view, shadows_);
   if (sky_view) {
     glUniform1i(glGetUniformLocation(p, "viewer_sky_rest"), kSkyViewUnit);
     glUniform1i(glGetUniformLocation(p, "viewer_sky_mie"), kSkyViewUnit + 1);
