@@ -36,6 +36,7 @@ add_executable(atmolut_viewer main.cpp)
 set_target_properties(atmolut_viewer PROPERTIES OUTPUT_NAME atmolut-viewer)
 target_link_libraries(atmolut_viewer PRIVATE atmolut_viewer_core atmolut::exr CLI11::CLI11 atmolut_warnings)
 add_dependencies(atmolut_viewer atmolut_viewer_assets)
+target_compile_definitions(atmolut_viewer PRIVATE ATMOLUT_VIEWER_ASSET_DIR="${ATMOLUT_VIEWER_ASSET_DIR}")
 install(TARGETS atmolut_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${viewer_assets} DESTINATION ${CMAKE_INSTALL_DATADIR}/atmolut/viewer)
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include <atmolut/gl.h>
 
 #include "image_io.h"
+#include "objects.h"
 #include "scene_gl.h"
 
 using namespace atmolut;
@@ -25,8 +27,29 @@ namespace {
 struct Options {
   std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
   std::string exposure = "10";
+  std::string model = "default", texture = "default";  // a file, "default" (the generated asset) or "none"
   int frames = 0;
 };
+
+// A generated asset (atmolut-make-assets): in the build tree's asset folder where the viewer
+// runs from its build, else in share/atmolut/viewer beside the installed binary's bin/.
+std::string generated_asset(const char* name, const char* argv0) {
+#ifdef ATMOLUT_VIEWER_ASSET_DIR
+  const std::filesystem::path built = std::filesystem::path(ATMOLUT_VIEWER_ASSET_DIR) / name;
+  if (std::filesystem::exists(built)) return built.string();
+#endif
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::canonical(std::filesystem::path(argv0), ec);
+  const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "atmolut" / "viewer" / name;
+  if (!ec && std::filesystem::exists(installed)) return installed.string();
+  throw Error(std::string("the generated asset ") + name + " is not found (build the atmolut_viewer_assets target, "
+              "or give the option a file or none)");
+}
+
+std::string asset_path(const std::string& option, const char* name, const char* argv0) {
+  if (option == "none") return "";
+  return option == "default" ? generated_asset(name, argv0) : option;
+}
 
 void parse_size(const std::string& text, int& width, int& height, const char* option = "--size") {
   char x = 0;
@@ -60,7 +83,7 @@ LutSet load_atmosphere(const Options& o) {
   return bake(preset(name.empty() ? "earth" : name));
 }
 
-int run(const Options& o) {
+int run(const Options& o, const char* argv0) {
   int width = 0, height = 0;
   parse_size(o.size, width, height);
   view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
@@ -75,7 +98,9 @@ int run(const Options& o) {
   const gl::GlContext context;
   int table_width = 0, table_height = 0;
   if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height);
+  const viewer::SceneContent content = viewer::load_scene_content(
+      luts.params(), asset_path(o.model, "mountain.gltf", argv0), asset_path(o.texture, "albedo.png", argv0));
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height, &content);
   const viewer::LinearImage image = renderer.render(view, width, height);
   viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
@@ -109,6 +134,12 @@ int main(int argc, char** argv) {
   app.add_option("--sky-view", o.sky_view,
                  "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
                  "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");
+  app.add_option("--model", o.model,
+                 "glTF object (.gltf or .glb) standing on the ground ahead-left of the horizon cameras: a file, "
+                 "default (the generated mountain) or none");
+  app.add_option("--texture", o.texture,
+                 "the ground's albedo map by longitude and latitude (equirectangular, +y the pole): a file, "
+                 "default (the generated continents) or none (the atmosphere's ground_albedo)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -118,7 +149,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(o);
+    return run(o, argv[0]);
   } catch (const Error& e) {
     std::fprintf(stderr, "atmolut-viewer: %s\n", e.what());
     return 2;
