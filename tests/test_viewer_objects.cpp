@@ -457,44 +457,55 @@ TEST(ViewerObjectsGl, ShadowDarkensTheHazeBehindTheObjectWithoutAStep) {
   EXPECT_LE(f.surface_p99, 5e-4);
   EXPECT_LE(f.edge_off, f.surface_shadow_edge / 10 + 1);
 
-  // The row through the shadow's tip at twice the resolution: from the mountain's silhouette
-  // (two pixels clear of it) to the frame's right edge.
-  const int w = 2 * kWidth, h = 2 * kHeight, row = h * 52 / 108;
+  // Rows across the shadow's far edge at twice the resolution, each from the mountain's
+  // silhouette (three pixels clear of it) to the frame's right edge: the largest step between
+  // neighbouring pixels at the edge (the steps into, across and out of it) against the largest
+  // elsewhere in the row, k, for the GL frame and for the CPU's exact shadow. Measured: row 52
+  // k = 1.05 (exact 1.05); rows 46 to 58 k = 0.99 to 5.0, each within 4 % of the exact shadow's
+  // step at the edge (row 46's edge is sharp in the exact image too: the shadow's tip meets the
+  // ground there). Bounded: k <= 1.25 on row 52, and on every row the GL's step at the edge
+  // within 1.1 times the exact's.
+  const int w = 2 * kWidth, h = 2 * kHeight;
   const viewer::LinearImage fine = renderer.render(view, w, h);
-  int start = 0;
-  for (int x = 0; x < w; ++x)
-    if (image_alpha(fine, x, row) > 1.5f) start = x + 3;
-  std::vector<double> gl_row, cpu_row, shadow_m;
-  for (int x = start; x < w; ++x) {
-    const viewer::ScenePixel c = viewer::cpu_pixel(luts, view, w, h, x, row, &scene);
-    gl_row.push_back(luminance(luts, image_pixel(fine, x, row)));
-    cpu_row.push_back(luminance(luts, c.radiance));
-    shadow_m.push_back(c.shadowed_m);
-  }
-  // The edge: the last shadowed pixel of the run that starts at the silhouette.
-  size_t edge = 0;
-  while (edge + 1 < shadow_m.size() && shadow_m[edge + 1] > 0.0) ++edge;
-  ASSERT_GT(edge, 4u);
-  ASSERT_LT(edge + 6, shadow_m.size());
-  const auto steps = [&](const std::vector<double>& l, double& at_edge, double& elsewhere) {
-    at_edge = elsewhere = 0.0;
-    for (size_t x = 0; x + 1 < l.size(); ++x) {
-      const double step = std::abs(l[x + 1] - l[x]);
-      if (x + 2 >= edge && x <= edge + 1) at_edge = std::max(at_edge, step);  // the steps into, across and out of the edge
-      else elsewhere = std::max(elsewhere, step);
+  for (int row = 46; row <= 58; row += 2) {
+    int start = 0;
+    for (int x = 0; x < w; ++x)
+      if (image_alpha(fine, x, row) > 1.5f) start = x + 3;
+    std::vector<double> gl_row, cpu_row, shadow_m;
+    for (int x = start; x < w; ++x) {
+      const viewer::ScenePixel c = viewer::cpu_pixel(luts, view, w, h, x, row, &scene);
+      gl_row.push_back(luminance(luts, image_pixel(fine, x, row)));
+      cpu_row.push_back(luminance(luts, c.radiance));
+      shadow_m.push_back(c.shadowed_m);
     }
-  };
-  double gl_edge, gl_elsewhere, cpu_edge, cpu_elsewhere;
-  steps(gl_row, gl_edge, gl_elsewhere);
-  steps(cpu_row, cpu_edge, cpu_elsewhere);
-  double row_error = 0.0;
-  for (size_t x = 0; x < gl_row.size(); ++x) row_error = std::max(row_error, std::abs(gl_row[x] / cpu_row[x] - 1.0));
-  std::printf("shadow row %d of %dx%d, columns %d to %d, edge at %d: the largest step at the edge %.2e, elsewhere "
-              "%.2e (k = %.2f; the CPU's exact shadow: %.2e, %.2e, k = %.2f); GL against CPU along it, max %.2e\n",
-              row, w, h, start, w - 1, start + int(edge), gl_edge, gl_elsewhere, gl_edge / gl_elsewhere, cpu_edge,
-              cpu_elsewhere, cpu_edge / cpu_elsewhere, row_error);
-  EXPECT_LE(gl_edge, 1.25 * gl_elsewhere);  // k = 1.25
-  EXPECT_LE(gl_edge, 1.1 * cpu_edge);
+    // The edge: the last shadowed pixel of the run that starts at the silhouette.
+    size_t edge = 0;
+    while (edge + 1 < shadow_m.size() && shadow_m[edge + 1] > 0.0) ++edge;
+    ASSERT_GT(edge, 4u) << row;
+    ASSERT_LT(edge + 6, shadow_m.size()) << row;
+    const auto steps = [&](const std::vector<double>& l, double& at_edge, double& elsewhere) {
+      at_edge = elsewhere = 0.0;
+      for (size_t x = 0; x + 1 < l.size(); ++x) {
+        const double step = std::abs(l[x + 1] - l[x]);
+        if (x + 2 >= edge && x <= edge + 1) at_edge = std::max(at_edge, step);
+        else elsewhere = std::max(elsewhere, step);
+      }
+    };
+    double gl_edge, gl_elsewhere, cpu_edge, cpu_elsewhere;
+    steps(gl_row, gl_edge, gl_elsewhere);
+    steps(cpu_row, cpu_edge, cpu_elsewhere);
+    double row_error = 0.0;
+    for (size_t x = 0; x < gl_row.size(); ++x) row_error = std::max(row_error, std::abs(gl_row[x] / cpu_row[x] - 1.0));
+    std::printf("shadow row %d of %dx%d, columns %d to %d, edge at %d: the largest step at the edge %.2e, elsewhere "
+                "%.2e (k = %.2f; the CPU's exact shadow: %.2e, %.2e, k = %.2f); GL against CPU along it, max %.2e\n",
+                row, w, h, start, w - 1, start + int(edge), gl_edge, gl_elsewhere, gl_edge / gl_elsewhere, cpu_edge,
+                cpu_elsewhere, cpu_edge / cpu_elsewhere, row_error);
+    if (row == 52) {
+      EXPECT_LE(gl_edge, 1.25 * gl_elsewhere);  // k = 1.25
+    }
+    EXPECT_LE(gl_edge, 1.1 * cpu_edge) << row;
+    EXPECT_LE(row_error, 2e-3) << row;
+  }
   gl::check_gl_error("the objects shadow test");
 }
 
