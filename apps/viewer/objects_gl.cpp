@@ -22,21 +22,19 @@ constexpr double kNearPlane_m = 0.01;  // the G-buffer's projection clips nearer
 // a lit surface's own depth varies by its slope times a texel between the four compared texels.
 constexpr double kShadowBiasTexels = 1.5, kNormalOffsetTexels = 1.5;
 
+// The shadow map is a float depth texture: the orthographic depth is z / 2R_b, the metres behind
+// the tangent plane over the sphere's diameter, in [0, 1] for every surface within the sphere.
 const char* kShadowVertex = R"(#version 410 core
 layout(location = 0) in vec3 viewer_position;
 uniform mat4 viewer_object_to_shadow;  // object frame to shadow coordinates (u, v, z metres)
 uniform float viewer_shadow_radius_m;
-out float viewer_depth_m;
 void main() {
   vec4 s = viewer_object_to_shadow * vec4(viewer_position, 1.0);
-  viewer_depth_m = s.z;
   gl_Position = vec4(2.0 * s.x - 1.0, 2.0 * s.y - 1.0, s.z / viewer_shadow_radius_m - 1.0, 1.0);
 }
 )";
 const char* kShadowFragment = R"(#version 410 core
-in float viewer_depth_m;
-out vec4 viewer_depth;
-void main() { viewer_depth = vec4(viewer_depth_m, 0.0, 0.0, 0.0); }
+void main() {}
 )";
 
 const char* kGbufferVertex = R"(#version 410 core
@@ -76,34 +74,27 @@ void main() {
 const char* kObjectsGlsl = R"(
 uniform sampler2D viewer_object_geometry;  // the G-buffer: distance along the ray (< 0: none), world normal
 uniform sampler2D viewer_object_surface;   // albedo
-uniform sampler2D viewer_shadow_map;       // metres from the shadow box's sun-facing plane to the first surface
+uniform sampler2DShadow viewer_shadow_map;  // the first surface's z / 2R_b; compared GREATER, filtered LINEAR
 uniform sampler2D viewer_ground_albedo_map;
 uniform bool viewer_shadows_on;
 uniform vec3 viewer_shadow_origin;         // the camera's shadow coordinates (u, v, z)
 uniform mat3 viewer_shadow_axes;           // their derivative along a camera-relative offset
-uniform int viewer_shadow_size;
+uniform float viewer_shadow_depth_scale;    // 1 / 2R_b
 uniform float viewer_shadow_bias_m;
 uniform float viewer_shadow_normal_offset_m;
 
 vec3 viewer_shadow_coords(vec3 relative) { return viewer_shadow_origin + viewer_shadow_axes * relative; }
 
-// The fraction of the sun the objects hide at shadow coordinates s, by a filtered comparison:
-// each of the four texels around s gives 1 where s lies more than the bias behind its surface,
-// and the four blend bilinearly, so the result is continuous across the shadow's edge. Outside
-// the map the border texels answer, which the bounding sphere leaves empty.
+// The fraction of the sun the objects hide at shadow coordinates s, by a filtered comparison
+// (the sampler's: GL compares each of the four texels around s, 1 where s lies more than the
+// bias behind the surface it holds, then blends the four bilinearly), so the result is
+// continuous across the shadow's edge. Beyond the sphere the reference clamps to 1, still
+// behind every surface; outside the map the border texels answer, which the bounding sphere
+// leaves empty (depth 1).
 float viewer_shadow_occlusion(vec3 s) {
 #ifdef VIEWER_HAS_OBJECTS
-  vec2 t = vec2(s.x, s.y) * float(viewer_shadow_size) - vec2(0.5f);
-  vec2 cell = floor(t);
-  vec2 w = t - cell;
-  ivec2 i = ivec2(cell);
-  ivec2 top = ivec2(viewer_shadow_size - 1);
-  float z = s.z - viewer_shadow_bias_m;
-  float o00 = z > texelFetch(viewer_shadow_map, clamp(i, ivec2(0), top), 0).r ? 1.0f : 0.0f;
-  float o10 = z > texelFetch(viewer_shadow_map, clamp(i + ivec2(1, 0), ivec2(0), top), 0).r ? 1.0f : 0.0f;
-  float o01 = z > texelFetch(viewer_shadow_map, clamp(i + ivec2(0, 1), ivec2(0), top), 0).r ? 1.0f : 0.0f;
-  float o11 = z > texelFetch(viewer_shadow_map, clamp(i + ivec2(1, 1), ivec2(0), top), 0).r ? 1.0f : 0.0f;
-  return mix(mix(o00, o10, w.x), mix(o01, o11, w.x), w.y);
+  float reference = clamp((s.z - viewer_shadow_bias_m) * viewer_shadow_depth_scale, 0.0f, 1.0f);
+  return textureLod(viewer_shadow_map, vec3(s.x, s.y, reference), 0.0f);
 #else
   return 0.0f;
 #endif
@@ -266,11 +257,19 @@ ObjectsGl::ObjectsGl(const SceneContent& content, double bottom_radius, int shad
     glGenFramebuffers(1, &shadow_framebuffer_);
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer_);
     glGenTextures(1, &shadow_texture_);
-    attach_texture(shadow_texture_, GL_R32F, shadow_size_, shadow_size_, GL_RED, GL_COLOR_ATTACHMENT0);
-    glGenRenderbuffers(1, &shadow_depth_);
-    glBindRenderbuffer(GL_RENDERBUFFER, shadow_depth_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, shadow_size_, shadow_size_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, shadow_depth_);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, shadow_size_, shadow_size_, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                 nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_GREATER);  // 1: the reference lies behind
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture_, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
     check_framebuffer("shadow map");
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
@@ -303,7 +302,6 @@ ObjectsGl::~ObjectsGl() {
     glDeleteVertexArrays(1, &d.vertex_array);
   }
   glDeleteTextures(1, &shadow_texture_);
-  glDeleteRenderbuffers(1, &shadow_depth_);
   glDeleteFramebuffers(1, &shadow_framebuffer_);
   glDeleteTextures(2, gbuffer_textures_);
   glDeleteRenderbuffers(1, &gbuffer_depth_);
@@ -324,11 +322,7 @@ void ObjectsGl::draw_shadow_map(const glm::dvec3& sun) {
     world_to_shadow[3][k] = -glm::dot(axis, frame_.center) + (k < 2 ? 0.5 : frame_.radius);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer_);
-  const GLenum buffer = GL_COLOR_ATTACHMENT0;
-  glDrawBuffers(1, &buffer);
   glViewport(0, 0, shadow_size_, shadow_size_);
-  const float far[4] = {1e30f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, far);
   glClearDepth(1.0);
   glClear(GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
@@ -438,7 +432,7 @@ void ObjectsGl::bind(unsigned program, int first_unit, const ViewPreset& view, b
   glUniform1i(glGetUniformLocation(program, "viewer_shadows_on"), shadows && has_objects() ? 1 : 0);
   glUniform3f(glGetUniformLocation(program, "viewer_shadow_origin"), float(origin.x), float(origin.y), float(origin.z));
   glUniformMatrix3fv(glGetUniformLocation(program, "viewer_shadow_axes"), 1, GL_FALSE, glm::value_ptr(axes));
-  glUniform1i(glGetUniformLocation(program, "viewer_shadow_size"), shadow_size_);
+  glUniform1f(glGetUniformLocation(program, "viewer_shadow_depth_scale"), float(scale));
   glUniform1f(glGetUniformLocation(program, "viewer_shadow_bias_m"), float(kShadowBiasTexels * frame_.texel_m()));
   glUniform1f(glGetUniformLocation(program, "viewer_shadow_normal_offset_m"), float(kNormalOffsetTexels * frame_.texel_m()));
   gl::check_gl_error("atmolut-viewer: binding the objects");

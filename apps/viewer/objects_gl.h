@@ -9,11 +9,12 @@
 // sees camera-relative positions of the size of the scene, never planet-centred ones.
 //
 // The shadow: an orthographic depth map along the sun over the objects' bounding sphere, each
-// texel the distance from the sphere's sun-facing tangent plane to the first surface. A view
+// texel the distance from the sphere's sun-facing tangent plane to the first surface (over the
+// sphere's diameter, a float depth texture compared by the sampler). A view
 // ray's shadowed interval is marched through it: the ray is clipped to the prism the map's
 // square sweeps along the sun (and to its part behind the tangent plane, and to the view's
-// surface), 64 steps sample the occlusion by a filtered comparison (four texels, bilinear: a
-// function continuous across the shadow's edge), and a step whose two ends differ is refined by
+// surface), 64 steps sample the occlusion by a filtered comparison (the sampler's: four texels
+// compared, then blended bilinearly; a function continuous across the shadow's edge), and a step whose two ends differ is refined by
 // 8 midpoint samples. The marched occlusion o(t) gives the shadow's length L = integral o dt and
 // its centroid c; the interval is [c - L/2, c + L/2]: exact for one hard-edged interval, and
 // continuous where the ray leaves the shadow (L -> 0). Marched rather than analytic because the
@@ -92,7 +93,7 @@ class ObjectsGl {
   ShadowFrame frame_;
   bool shadow_valid_ = false;
   int shadow_size_;
-  unsigned shadow_framebuffer_ = 0, shadow_texture_ = 0, shadow_depth_ = 0;
+  unsigned shadow_framebuffer_ = 0, shadow_texture_ = 0;
   unsigned gbuffer_ = 0, gbuffer_textures_[2] = {0, 0}, gbuffer_depth_ = 0;
   int gbuffer_width_ = 0, gbuffer_height_ = 0;
   unsigned albedo_texture_ = 0, empty_texture_ = 0;
