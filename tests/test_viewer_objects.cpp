@@ -284,7 +284,8 @@ viewer::LinearImage cpu_image(const LutSet& luts, const ViewPreset& view, int wi
   viewer::LinearImage image{width, height, std::vector<float>(size_t(width) * size_t(height) * 4)};
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      const viewer::ScenePixel p = viewer::cpu_pixel(luts, view, width, height, x, y, &scene);
+      const viewer::ScenePixel p =
+          viewer::cpu_pixel(luts, view, width, height, x, y, viewer::SceneMethod::lut, true, &scene);
       float* q = &image.rgba[(size_t(y) * size_t(width) + size_t(x)) * 4];
       for (int c = 0; c < 3; ++c) q[c] = float(p.radiance[c]);
       q[3] = p.object ? 2.0f : (p.ground ? 1.0f : 0.0f);
@@ -375,7 +376,7 @@ TEST(ViewerObjectsGl, ObjectAndGroundPixelsMatchTheCpu) {
   test_context();
   const LutSet luts = bake(preset("earth"));
   const viewer::SceneContent& content = test_content(luts.params());
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, &content);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, viewer::SceneMethod::lut, true, &content);
   const viewer::CpuScene scene(content, luts.params().bottom_radius);
   for (const char* name : {"ground-noon", "sunset", "flight-10km"}) {
     SCOPED_TRACE(name);
@@ -420,7 +421,7 @@ TEST(ViewerObjectsGl, ShadowDarkensTheHazeBehindTheObjectWithoutAStep) {
   const AtmosphereParams& p = luts.params();
   viewer::SceneContent content = test_content(p);
   content.albedo = viewer::AlbedoMap{2, 2, std::vector<float>(12, 0.0f)};
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, &content);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 0, 0, viewer::SceneMethod::lut, true, &content);
   const viewer::CpuScene scene(content, p.bottom_radius);
   const ViewPreset view = shadow_view(p);
   std::vector<viewer::ScenePixel> cpu;
@@ -473,7 +474,7 @@ TEST(ViewerObjectsGl, ShadowDarkensTheHazeBehindTheObjectWithoutAStep) {
       if (image_alpha(fine, x, row) > 1.5f) start = x + 3;
     std::vector<double> gl_row, cpu_row, shadow_m;
     for (int x = start; x < w; ++x) {
-      const viewer::ScenePixel c = viewer::cpu_pixel(luts, view, w, h, x, row, &scene);
+      const viewer::ScenePixel c = viewer::cpu_pixel(luts, view, w, h, x, row, viewer::SceneMethod::lut, true, &scene);
       gl_row.push_back(luminance(luts, image_pixel(fine, x, row)));
       cpu_row.push_back(luminance(luts, c.radiance));
       shadow_m.push_back(c.shadowed_m);
@@ -516,7 +517,7 @@ TEST(ViewerObjectsGl, SkyViewModeKeepsTheObjectsAndTheirShadow) {
   test_context();
   const LutSet luts = bake(preset("earth"));
   const viewer::SceneContent& content = test_content(luts.params());
-  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 192, 108, &content);
+  viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, 192, 108, viewer::SceneMethod::lut, true, &content);
   const viewer::CpuScene scene(content, luts.params().bottom_radius);
   for (const ViewPreset& view : {view_preset("sunset", luts.params()), shadow_view(luts.params())}) {
     const ParityFigures f = object_parity(luts, renderer, view, scene, view.name + "+sky-view");

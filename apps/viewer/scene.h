@@ -2,6 +2,8 @@
 // atmolut-viewer's scene, GL-free: the analytic ground sphere under the baked atmosphere, seen
 // through a ViewPreset. What the fragment shader (scene_gl.cpp) takes per frame, computed here
 // in double, and the same pixel in C++ from LutSet (the parity tests' reference).
+#include <string>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -11,6 +13,14 @@
 #include "objects.h"
 
 namespace atmolut::viewer {
+
+// What gives the light along each view: the baked tables (all orders), or single scattering by
+// the seed paper's nested loops (30 x 20 samples) or a 64-sample ray-march over the optical-depth
+// table (shaders/methods/atmolut_methods.glsl; C++: methods.h). The ground's shading is the
+// tables' in every method.
+enum class SceneMethod { lut, seed, raymarch };
+SceneMethod scene_method(const std::string& name);  // "lut", "seed", "raymarch"; Error otherwise
+const char* name_of(SceneMethod method);
 
 // The shader's uniforms: camera-relative directions and the camera's altitude, never a world
 // position (docs/shaders.md section 3).
@@ -64,12 +74,15 @@ Rgb surface_irradiance(const LutSet& luts, double r, double mu_s, double n_sun, 
 
 // One pixel in C++: the ground (its shading through the aerial perspective to it, L = T surface
 // + in-scatter, luts.sky with max_distance the padded hit distance) or the sky (luts.sky) with
-// the sun's disk (sun_disk_radiance in physics.h times the view's transmittance). With a scene:
-// the nearest of the ground and the objects (the exact ray-mesh hit), each surface lit where an
-// exact shadow ray towards the sun leaves the objects, and from the view's light, for each
-// interval [a, b] of it in the objects' shadow (the exact intervals), T(0, a) times the single
-// scattering of [a, b] seen from a removed (luts.sky from the point a, include_multiple false).
+// the sun's disk (sun_disk_radiance in physics.h times the view's transmittance).
+// `method`: the C++ twin of the shader's (seed_single_scattering, raymarch_single_scattering
+// with 64 samples), whose GLSL takes Rayleigh and Mie only: compare on a set without ozone.
+// With a scene: the nearest of the ground and the objects (the exact ray-mesh hit), each surface
+// lit where an exact shadow ray towards the sun leaves the objects, and from the view's light,
+// for each interval [a, b] of it in the objects' shadow (the exact intervals), T(0, a) times the
+// single scattering of [a, b] seen from a removed (from the point a: luts.sky with
+// include_multiple false, or the method's own single scattering).
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
-                     const CpuScene* scene = nullptr);
+                     SceneMethod method = SceneMethod::lut, bool all_orders = true, const CpuScene* scene = nullptr);
 
 }  // namespace atmolut::viewer

@@ -4,12 +4,28 @@
 
 #include <glm/geometric.hpp>
 
+#include <atmolut/error.h>
 #include <atmolut/geometry.h>
+#include <atmolut/methods.h>
 #include <atmolut/physics.h>
 
 #include "scene.h"
 
 namespace atmolut::viewer {
+
+SceneMethod scene_method(const std::string& name) {
+  for (SceneMethod m : {SceneMethod::lut, SceneMethod::seed, SceneMethod::raymarch})
+    if (name == name_of(m)) return m;
+  throw Error("unknown method \"" + name + "\": expected lut, seed or raymarch");
+}
+
+const char* name_of(SceneMethod method) {
+  switch (method) {
+    case SceneMethod::seed: return "seed";
+    case SceneMethod::raymarch: return "raymarch";
+    default: return "lut";
+  }
+}
 
 FrameInputs frame_inputs(const ViewPreset& view, const AtmosphereParams& params, int width, int height) {
   FrameInputs f;
@@ -35,6 +51,18 @@ Rgb ground_radiance(const LutSet& luts, double mu_s) {
   return p.ground_albedo * irradiance / std::numbers::pi;
 }
 
+namespace {
+
+// The light along the ray by `method` (the shader's segment: to the top, or the padded ground).
+RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, SceneMethod method, bool all_orders) {
+  if (method == SceneMethod::lut) return luts.sky(ray, glm::dvec3(0.0), all_orders);
+  const AtmosphereParams& p = luts.params();
+  const AirSegment seg = clip_to_atmosphere(ray, glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+  return method == SceneMethod::seed ? seed_single_scattering(p, seg) : raymarch_single_scattering(luts, seg, 64);
+}
+
+}  // namespace
+
 Rgb surface_irradiance(const LutSet& luts, double r, double mu_s, double n_sun, double n_zenith, double lit) {
   const AtmosphereParams& p = luts.params();
   const double alpha = p.sun_angular_radius;
@@ -46,7 +74,8 @@ Rgb surface_irradiance(const LutSet& luts, double r, double mu_s, double n_sun, 
 namespace {
 
 // The objects' part of a pixel: the nearest surface (ground or object), the exact shadow.
-ScenePixel scene_pixel(const LutSet& luts, const ViewRay& view_ray, const CpuScene& scene) {
+ScenePixel scene_pixel(const LutSet& luts, const ViewRay& view_ray, SceneMethod method, bool all_orders,
+                       const CpuScene& scene) {
   const AtmosphereParams& p = luts.params();
   ViewRay ray = view_ray;
   ScenePixel pixel;
@@ -63,7 +92,7 @@ ScenePixel scene_pixel(const LutSet& luts, const ViewRay& view_ray, const CpuSce
       scene.shadows ? scene.geometry.shadowed_intervals(ray.origin, ray.direction, t_end, ray.sun_direction)
                     : std::vector<Interval>{};
   ray.max_distance = pixel.object ? d : (pixel.ground ? d * (1.0 + kHitDistancePad) : -1.0);
-  const RadianceTransmittance view = luts.sky(ray);
+  const RadianceTransmittance view = segment_light(luts, ray, method, all_orders);
   Rgb removed(0.0);
   for (const Interval& part : shadow) {
     pixel.shadowed_m += part.end - part.begin;
@@ -71,7 +100,7 @@ ScenePixel scene_pixel(const LutSet& luts, const ViewRay& view_ray, const CpuSce
     to_a.max_distance = part.begin;
     along.origin = ray.origin + part.begin * ray.direction;
     along.max_distance = part.end - part.begin;
-    removed += luts.sky(to_a).transmittance * luts.sky(along, glm::dvec3(0.0), false).radiance;
+    removed += luts.sky(to_a).transmittance * segment_light(luts, along, method, false).radiance;
   }
   pixel.radiance = glm::max(view.radiance - removed, Rgb(0.0));
   if (pixel.ground) {
@@ -102,10 +131,10 @@ ScenePixel scene_pixel(const LutSet& luts, const ViewRay& view_ray, const CpuSce
 }  // namespace
 
 ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int height, int px, int py,
-                     const CpuScene* scene) {
+                     SceneMethod method, bool all_orders, const CpuScene* scene) {
   const AtmosphereParams& p = luts.params();
   ViewRay ray = pixel_ray(view, width, height, px, py);
-  if (scene) return scene_pixel(luts, ray, *scene);
+  if (scene) return scene_pixel(luts, ray, method, all_orders, *scene);
   ScenePixel pixel;
   pixel.hit_distance = ground_distance(ray.origin, ray.direction, p.bottom_radius);
   pixel.ground = pixel.hit_distance >= 0.0;
@@ -113,10 +142,10 @@ ScenePixel cpu_pixel(const LutSet& luts, const ViewPreset& view, int width, int 
     const glm::dvec3 hit = ray.origin + pixel.hit_distance * ray.direction;
     const Rgb surface = ground_radiance(luts, glm::dot(glm::normalize(hit), ray.sun_direction));
     ray.max_distance = pixel.hit_distance * (1.0 + kHitDistancePad);
-    const RadianceTransmittance aerial = luts.sky(ray);
+    const RadianceTransmittance aerial = segment_light(luts, ray, method, all_orders);
     pixel.radiance = aerial.transmittance * surface + aerial.radiance;
   } else {
-    const RadianceTransmittance sky = luts.sky(ray);
+    const RadianceTransmittance sky = segment_light(luts, ray, method, all_orders);
     const double sin_view_sun = glm::length(glm::cross(ray.direction, ray.sun_direction));
     pixel.radiance = sky.radiance + sky.transmittance * sun_disk_radiance(p, sin_view_sun,
                                                                           glm::dot(ray.direction, ray.sun_direction));

@@ -6,6 +6,9 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <atmolut/error.h>
+
+#include "methods_glsl.h"
 #include "objects_gl.h"
 #include "render_target.h"
 #include "scene.h"
@@ -24,7 +27,8 @@ uniform vec3 viewer_up;
 uniform vec3 viewer_sun;
 uniform vec3 viewer_albedo;
 uniform float viewer_hit_pad;
-uniform sampler2D viewer_sky_rest, viewer_sky_mie;
+uniform sampler2D viewer_sky_rest, viewer_sky_mie, viewer_sky_transmittance, viewer_irradiance;
+uniform float viewer_irradiance_top_m;
 out vec4 viewer_color;
 
 // Distance to the ground sphere along the view, < 0 where it misses. Inside the atmosphere the
@@ -99,12 +103,11 @@ void main() {
   vec3 removed = vec3(0.0f);
   int first_part = 0;
 #ifdef VIEWER_SKY_VIEW
-  // The frame's sky-view table gives the light of the whole view, to the top or to the ground
-  // (a camera in the atmosphere); the transmittance per pixel. An object cuts the view short:
-  // its pixels take part 0 below.
+  // The frame's sky-view table gives the light and the transmittance of the whole view, to the
+  // top or to the ground (a camera in the atmosphere). An object cuts the view short: its pixels
+  // take part 0 below.
   radiance = atmo_sky_from_view_table(viewer_sky_rest, viewer_sky_mie, h, viewer_up, view, viewer_sun);
-  transmittance = atmo_transmittance_along(r, h, mu, d_ground >= 0.0f ? d_ground : atmo_distance_to_top(r, h, mu),
-                                           d_ground >= 0.0f);
+  transmittance = atmo_transmittance_from_view_table(viewer_sky_transmittance, h, viewer_up, view);
   first_part = on_object ? 0 : 1;
 #endif
   // One call site of the segment's radiance, in a loop over at most two parts: a SIMD software
@@ -122,7 +125,13 @@ void main() {
     AtmoSegment seg = viewer_segment_along(h, viewer_up, view, viewer_sun, whole ? 0.0f : shadow.x,
                                            whole ? max_distance : shadow.y - shadow.x);
     vec3 part_transmittance;
-    vec3 light = atmo_segment_radiance(seg, whole, part_transmittance);
+#if defined(VIEWER_METHOD_SEED)
+    vec3 light = atmo_seed_segment(seg, part_transmittance);  // single scattering: the shadow's is all of it
+#elif defined(VIEWER_METHOD_RAYMARCH)
+    vec3 light = atmo_raymarch_segment(seg, part_transmittance);
+#else
+    vec3 light = atmo_segment_radiance(seg, whole && VIEWER_ALL_ORDERS, part_transmittance);
+#endif
     if (whole) {
       radiance = light;
       transmittance = part_transmittance;
@@ -154,10 +163,23 @@ void main() {
     vec3 albedo = viewer_ground_albedo(zenith, viewer_albedo);
     float lit = 1.0f;
 #endif
-    vec3 sun_light = atmo.solar_irradiance * atmo_transmittance_to_sun(altitude, mu_s) *
-                     (viewer_disk_cos_factor(on_object ? dot(n, viewer_sun) : mu_s) * lit);
-    vec3 sky_light = atmo_sky_irradiance(altitude, mu_s) * (on_object ? 0.5f * (1.0f + dot(n, zenith)) : 1.0f);
-    radiance += transmittance * albedo * (sun_light + sky_light) / ATMO_PI;
+    // The irradiance at the point, per pixel (the disk's 8 chords); with the sky-view table the
+    // ground where the objects leave it lit reads the set's surface irradiance table instead. A
+    // loop of none or one pass, so that a SIMD rasteriser skips it where all its pixels read
+    // the table.
+    vec3 irradiance = vec3(0.0f);
+    int own = 1;
+#ifdef VIEWER_SKY_VIEW
+    own = on_object || lit < 1.0f ? 1 : 0;
+    if (own == 0) irradiance = atmo_irradiance_from_table(viewer_irradiance, viewer_irradiance_top_m, 0.0f, mu_s);
+#endif
+    for (int i = 0; i < own; ++i) {
+      vec3 sun_light = atmo.solar_irradiance * atmo_transmittance_to_sun(altitude, mu_s) *
+                       (viewer_disk_cos_factor(on_object ? dot(n, viewer_sun) : mu_s) * lit);
+      vec3 sky_light = atmo_sky_irradiance(altitude, mu_s) * (on_object ? 0.5f * (1.0f + dot(n, zenith)) : 1.0f);
+      irradiance = sun_light + sky_light;
+    }
+    radiance += transmittance * albedo * irradiance / ATMO_PI;
   } else {
     radiance += transmittance * atmo_sun_disk_radiance(view, viewer_sun);
   }
@@ -171,41 +193,77 @@ uniform float viewer_altitude_m, viewer_mu_s;
 uniform ivec2 viewer_table_size;
 layout(location = 0) out vec4 viewer_rest;
 layout(location = 1) out vec4 viewer_mie;
+layout(location = 2) out vec4 viewer_transmittance;
 void main() {
   atmo_sky_view_texels(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x, viewer_table_size.y,
-                       viewer_altitude_m, viewer_mu_s, true, viewer_rest, viewer_mie);
+                       viewer_altitude_m, viewer_mu_s, VIEWER_ALL_ORDERS, viewer_rest, viewer_mie);
+  viewer_transmittance = atmo_sky_view_transmittance_texel(int(gl_FragCoord.y), viewer_table_size.y, viewer_altitude_m);
 }
 )";
 
-constexpr int kSkyViewUnit = 14;  // the table's two texture units (the atmosphere's take 0 to 10)
-constexpr int kObjectUnit = 16;   // the objects' four (ObjectsGl::bind)
+// The set's surface irradiance table (atmolut_sky_view.glsl), drawn once.
+const char* kIrradianceMain = R"(
+uniform float viewer_irradiance_top_m;
+uniform ivec2 viewer_table_size;
+out vec4 viewer_irradiance;
+void main() {
+  viewer_irradiance = atmo_irradiance_table_texel(int(gl_FragCoord.x), int(gl_FragCoord.y), viewer_table_size.x,
+                                                  viewer_table_size.y, viewer_irradiance_top_m);
+}
+)";
+
+// Texture units: the atmosphere's take 0 to 10, the sky-view table's three 11 to 13, the
+// irradiance table 14 (GL 4.1 promises 16 to a fragment shader).
+constexpr int kSkyViewUnit = 11, kIrradianceUnit = 14;
+// The objects' four (ObjectsGl::bind: the G-buffer's two, the shadow map, the albedo map), past
+// the fragment shader's 16 in the combined range; a fragment shader uses at most the set's
+// samplers it reads (7 of 11 for the default earth set) + 4 + the sky view's 4.
+constexpr int kObjectUnit = 16;
+// The surface irradiance table: 512 sun cosines x 16 altitudes up to a sixth of the shell
+// (10 km on Earth), p99 3e-4 of the noon ground's irradiance (tests/test_glsl.cpp).
+constexpr int kIrradianceWidth = 512, kIrradianceHeight = 16;
+
+// The program's head: the version, the set's defines, whether the tables' light takes every
+// baked order, the library.
+std::string library_head(const ShaderData& data, bool all_orders, const std::string& defines = "") {
+  return "#version 410 core\n" + data.defines + defines + "const bool VIEWER_ALL_ORDERS = " +
+         (all_orders ? "true" : "false") + ";\n" + shader_library_source();
+}
 
 }  // namespace
 
-std::string scene_fragment_source(const ShaderData& data, bool sky_view, const std::string& scene_defines) {
-  return "#version 410 core\n" + data.defines + scene_defines + (sky_view ? "#define VIEWER_SKY_VIEW\n" : "") +
-         shader_library_source() + objects_glsl() + kSceneMain;
+std::string scene_fragment_source(const ShaderData& data, bool sky_view, SceneMethod method, bool all_orders,
+                                  const std::string& scene_defines) {
+  const char* define = method == SceneMethod::seed       ? "#define VIEWER_METHOD_SEED\n"
+                       : method == SceneMethod::raymarch ? "#define VIEWER_METHOD_RAYMARCH\n"
+                                                         : "";
+  return library_head(data, all_orders, std::string(sky_view ? "#define VIEWER_SKY_VIEW\n" : "") + define + scene_defines) +
+         methods_glsl_source() + objects_glsl() + kSceneMain;
 }
 
 SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int sky_view_width, int sky_view_height,
-                             const SceneContent* content)
+                             SceneMethod method, bool all_orders, const SceneContent* content)
     : luts_(&luts),
       data_(shader_data(luts)),
       atmosphere_(data_, format),
       program_(gl::fullscreen_triangle_vertex_source(),
-               scene_fragment_source(data_, false, content ? objects_defines(*content) : ""), "atmolut-viewer scene") {
+               scene_fragment_source(data_, false, method, all_orders, content ? objects_defines(*content) : ""),
+               std::string("atmolut-viewer scene, ") + name_of(method)) {
+  if (sky_view_width > 0 && method != SceneMethod::lut)
+    throw Error(std::string("the sky-view table serves the lut method, not ") + name_of(method));
   glGenVertexArrays(1, &vertex_array_);
-  const std::string scene_defines = content ? objects_defines(*content) : "";
   if (content && !content->empty()) objects_ = std::make_unique<ObjectsGl>(*content, luts.params().bottom_radius);
   if (sky_view_width > 0) {
-    sky_view_program_ = std::make_unique<gl::GlProgram>(gl::fullscreen_triangle_vertex_source(),
-                                                        scene_fragment_source(data_, true, scene_defines),
-                                                        "atmolut-viewer scene, sky view");
+    sky_view_program_ = std::make_unique<gl::GlProgram>(
+        gl::fullscreen_triangle_vertex_source(),
+        scene_fragment_source(data_, true, method, all_orders, content ? objects_defines(*content) : ""),
+        "atmolut-viewer scene, sky view");
     table_program_ = std::make_unique<gl::GlProgram>(
-        gl::fullscreen_triangle_vertex_source(), "#version 410 core\n" + data_.defines + shader_library_source() + kSkyViewMain,
+        gl::fullscreen_triangle_vertex_source(), library_head(data_, all_orders) + kSkyViewMain,
         "atmolut-viewer sky-view table");
-    table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 2);
+    table_ = std::make_unique<gl::detail::FloatTarget>(sky_view_width, sky_view_height, 3);
     table_->bind_textures(kSkyViewUnit);
+    draw_irradiance_table();
   }
   gl::check_gl_error("atmolut-viewer: setting up");
 }
@@ -213,6 +271,28 @@ SceneRenderer::SceneRenderer(const LutSet& luts, ShaderTextureFormat format, int
 SceneRenderer::~SceneRenderer() {
   objects_.reset();
   glDeleteVertexArrays(1, &vertex_array_);
+}
+
+float SceneRenderer::irradiance_top_m() const { return float(luts_->params().thickness() / 6.0); }
+
+void SceneRenderer::draw_irradiance_table() {
+  const gl::GlProgram program(gl::fullscreen_triangle_vertex_source(),
+                              library_head(data_, true) + kIrradianceMain,
+                              "atmolut-viewer irradiance table");
+  irradiance_ = std::make_unique<gl::detail::FloatTarget>(kIrradianceWidth, kIrradianceHeight, 1);
+  GLint target = 0, viewport[4];
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  atmosphere_.bind(program.id());
+  glUniform1f(glGetUniformLocation(program.id(), "viewer_irradiance_top_m"), irradiance_top_m());
+  glUniform2i(glGetUniformLocation(program.id(), "viewer_table_size"), kIrradianceWidth, kIrradianceHeight);
+  irradiance_->bind();
+  glBindVertexArray(vertex_array_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  irradiance_->bind_textures(kIrradianceUnit);
+  gl::check_gl_error("atmolut-viewer: the irradiance table");
 }
 
 void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
@@ -241,6 +321,9 @@ void SceneRenderer::draw(const ViewPreset& view, int width, int height) {
   if (sky_view) {
     glUniform1i(glGetUniformLocation(p, "viewer_sky_rest"), kSkyViewUnit);
     glUniform1i(glGetUniformLocation(p, "viewer_sky_mie"), kSkyViewUnit + 1);
+    glUniform1i(glGetUniformLocation(p, "viewer_sky_transmittance"), kSkyViewUnit + 2);
+    glUniform1i(glGetUniformLocation(p, "viewer_irradiance"), kIrradianceUnit);
+    glUniform1f(glGetUniformLocation(p, "viewer_irradiance_top_m"), irradiance_top_m());
   }
   const glm::mat4 inverse(f.inverse_view_projection);
   const auto v3 = [&](const char* name, const glm::dvec3& v) {
@@ -273,19 +356,29 @@ LinearImage SceneRenderer::render(const ViewPreset& view, int width, int height)
   return image;
 }
 
-std::vector<double> SceneRenderer::time_frames(const ViewPreset& view, int width, int height, int frames) {
+std::vector<SceneRenderer::FrameTime> SceneRenderer::time_frames(const ViewPreset& view, int width, int height,
+                                                                 int frames) {
   gl::detail::FloatTarget target(width, height, 1);
   target.bind();
-  std::vector<double> ms;
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  std::vector<FrameTime> times;
   glFinish();
   for (int k = 0; k < frames; ++k) {
     const auto start = std::chrono::steady_clock::now();
+    glBeginQuery(GL_TIME_ELAPSED, query);
     draw(view, width, height);
+    glEndQuery(GL_TIME_ELAPSED);
     glFinish();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
+    times.push_back({double(ns) * 1e-6, wall});
   }
+  glDeleteQueries(1, &query);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return ms;
+  gl::check_gl_error("atmolut-viewer: timing frames");
+  return times;
 }
 
 }  // namespace atmolut::viewer
