@@ -66,6 +66,8 @@ class SceneRenderer {
   // Whether the objects cast their shadow (on by default; off: what the shadow tests compare to).
   void set_shadows(bool on) { shadows_ = on; }
   const ObjectsGl* objects() const { return objects_.get(); }
+  // One frame into attachment 0 of `target` (the window's frame), left bound, not read back.
+  void render_into(const gl::detail::FloatTarget& target, const ViewPreset& view);
 
  private:
   void draw(const ViewPreset& view, int width, int height);
