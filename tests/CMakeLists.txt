@@ -42,7 +42,7 @@ if(TARGET atmolut::gl)
   target_link_libraries(atmolut_gl_tests PRIVATE atmolut::gl atmolut::reference PkgConfig::EPOXY GTest::gtest_main
     atmolut_warnings)
   if(TARGET atmolut_viewer_core)  # atmolut-viewer's frame against LutSet, its display pass against display.h
-    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp test_viewer_display.cpp)
+    target_sources(atmolut_gl_tests PRIVATE test_viewer.cpp test_viewer_display.cpp test_viewer_objects.cpp)
     target_include_directories(atmolut_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/common)
     target_link_libraries(atmolut_gl_tests PRIVATE atmolut_viewer_core)
   endif()

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 
 #include "benchmark.h"
 #include "image_io.h"
+#include "objects.h"
 #include "scene_gl.h"
 #ifdef ATMOLUT_VIEWER_WINDOW
 #include "window.h"
@@ -30,11 +32,32 @@ namespace {
 struct Options {
   std::string preset_name, config_path, luts_dir, view = "ground-noon", size = "1280x720", screenshot, sky_view;
   std::string exposure = "10", method = "lut", scattering = "multiple";
+  std::string model = "default", texture = "default";  // a file, "default" (the generated asset) or "none"
   bool benchmark = false;
   int frames = 0;
   int quit_after_frames = 0;
   bool rebake_test = false;
 };
+
+// A generated asset (atmolut-make-assets): in the build tree's asset folder where the viewer
+// runs from its build, else in share/atmolut/viewer beside the installed binary's bin/.
+std::string generated_asset(const char* name, const char* argv0) {
+#ifdef ATMOLUT_VIEWER_ASSET_DIR
+  const std::filesystem::path built = std::filesystem::path(ATMOLUT_VIEWER_ASSET_DIR) / name;
+  if (std::filesystem::exists(built)) return built.string();
+#endif
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::canonical(std::filesystem::path(argv0), ec);
+  const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "atmolut" / "viewer" / name;
+  if (!ec && std::filesystem::exists(installed)) return installed.string();
+  throw Error(std::string("the generated asset ") + name + " is not found (build the atmolut_viewer_assets target, "
+              "or give the option a file or none)");
+}
+
+std::string asset_path(const std::string& option, const char* name, const char* argv0) {
+  if (option == "none") return "";
+  return option == "default" ? generated_asset(name, argv0) : option;
+}
 
 void parse_size(const std::string& text, int& width, int& height, const char* option = "--size") {
   char x = 0;
@@ -75,10 +98,13 @@ LutSet load_atmosphere(const Options& o) {
 
 #ifdef ATMOLUT_VIEWER_WINDOW
 // The window: a baked folder is loaded here, parameters are baked by the window on its worker.
-int open_window(const Options& o, int width, int height, std::optional<double> exposure, viewer::SceneMethod method) {
+int open_window(const Options& o, int width, int height, std::optional<double> exposure, viewer::SceneMethod method,
+                const char* argv0) {
   std::unique_ptr<LutSet> luts;
   if (!o.luts_dir.empty()) luts = std::make_unique<LutSet>(load_lut_set(o.luts_dir));
   const AtmosphereParams params = luts ? luts->params() : atmosphere_params(o);
+  const viewer::SceneContent content = viewer::load_scene_content(
+      params, asset_path(o.model, "mountain.gltf", argv0), asset_path(o.texture, "albedo.png", argv0));
   viewer::WindowOptions w;
   w.width = width;
   w.height = height;
@@ -90,11 +116,12 @@ int open_window(const Options& o, int width, int height, std::optional<double> e
   w.sky_view = !o.sky_view.empty();
   w.quit_after_frames = o.quit_after_frames;
   w.rebake_test = o.rebake_test;
+  w.content = &content;
   return viewer::run_window(params, std::move(luts), view_preset(o.view, params), w);
 }
 #endif
 
-int run(const Options& o) {
+int run(const Options& o, const char* argv0) {
   int width = 0, height = 0;
   parse_size(o.size, width, height);
   view_preset(o.view, preset("earth"));  // an unknown name fails before the bake
@@ -119,7 +146,7 @@ int run(const Options& o) {
   set_file_threads(int(std::max(1u, std::thread::hardware_concurrency())));
   if (o.screenshot.empty()) {
 #ifdef ATMOLUT_VIEWER_WINDOW
-    return open_window(o, width, height, exposure, method);
+    return open_window(o, width, height, exposure, method, argv0);
 #else
     std::fprintf(stderr, "atmolut-viewer: the window mode is not built (GLFW or Dear ImGui was not found); "
                          "--screenshot FILE renders headless\n");
@@ -131,8 +158,10 @@ int run(const Options& o) {
   const gl::GlContext context;
   int table_width = 0, table_height = 0;
   if (!o.sky_view.empty()) parse_size(o.sky_view, table_width, table_height, "--sky-view");
+  const viewer::SceneContent content = viewer::load_scene_content(
+      luts.params(), asset_path(o.model, "mountain.gltf", argv0), asset_path(o.texture, "albedo.png", argv0));
   viewer::SceneRenderer renderer(luts, ShaderTextureFormat::float32, table_width, table_height, method,
-                                 o.scattering == "multiple");
+                                 o.scattering == "multiple", &content);
   const viewer::LinearImage image = renderer.render(view, width, height);
   viewer::write_screenshot(o.screenshot, image, luts.params().solar_irradiance, exposure);
   std::cerr << "atmolut-viewer: wrote " << o.screenshot << " (" << width << "x" << height << ", view " << view.name
@@ -183,6 +212,12 @@ int main(int argc, char** argv) {
   app.add_option("--sky-view", o.sky_view,
                  "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
                  "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");
+  app.add_option("--model", o.model,
+                 "glTF object (.gltf or .glb) standing on the ground ahead-left of the horizon cameras: a file, "
+                 "default (the generated mountain) or none");
+  app.add_option("--texture", o.texture,
+                 "the ground's albedo map by longitude and latitude (equirectangular, +y the pole): a file, "
+                 "default (the generated continents) or none (the atmosphere's ground_albedo)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -192,7 +227,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(o);
+    return run(o, argv[0]);
   } catch (const Error& e) {
     std::fprintf(stderr, "atmolut-viewer: %s\n", e.what());
     return 2;

@@ -251,7 +251,8 @@ bool ViewerWindow::build_renderer(const LutSet& luts, std::unique_ptr<SceneRende
   try {
     const bool sky_view = panel_.sky_view;
     out = std::make_unique<SceneRenderer>(luts, ShaderTextureFormat::float32, sky_view ? panel_.sky_view_width : 0,
-                                          sky_view ? panel_.sky_view_height : 0, options_.method, options_.all_orders);
+                                          sky_view ? panel_.sky_view_height : 0, options_.method, options_.all_orders,
+                                          options_.content);
     renderer_sky_view_ = sky_view;
     return true;
   } catch (const Error& e) {

@@ -32,6 +32,9 @@ struct WindowOptions {
   // while the first bakes, so that it cancels it); the frames to quit after count from the
   // second set's arrival, and the run exits 1 unless it is the one swapped in.
   bool rebake_test = false;
+  // The objects and the ground's albedo map (docs/objects.md), which must outlive the window;
+  // null: the bare ground sphere.
+  const SceneContent* content = nullptr;
 };
 
 // Opens the window and runs until it closes (Esc, the close button, quit_after_frames). `params`
