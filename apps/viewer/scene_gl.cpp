@@ -118,6 +118,9 @@ void main() {
   // from a, which the objects keep the sun from (its multiple scattering stays: the sky still
   // lights the shadow). The view's light less T(0, a) times it is S_total - T(0,a) (S(a) -
   // T(a,b) S(b)), which tends to S_total as b - a -> 0: no step at the shadow's edge.
+  // llvmpipe runs a loop's body once even where no pixel enters it (its mask is tested at the
+  // end): without objects the sky-view frame has no segment to evaluate, so no loop at all.
+#if !defined(VIEWER_SKY_VIEW) || defined(VIEWER_HAS_OBJECTS)
   int parts = shadowed ? 2 : 1;
   for (int k = first_part; k < parts; ++k) {
     bool whole = k == 0;
@@ -139,11 +142,14 @@ void main() {
       removed = light;
     }
   }
+#endif
+#ifdef VIEWER_HAS_OBJECTS
   if (shadowed) {
     AtmoSegment to_a = viewer_segment_along(h, viewer_up, view, viewer_sun, 0.0f, shadow.x);
     vec3 t_a = to_a.in_air ? atmo_transmittance_along(to_a.r, to_a.h, to_a.mu, to_a.air_m, to_a.ray_hits_ground) : vec3(1.0f);
     radiance = max(radiance - t_a * removed, vec3(0.0f));
   }
+#endif
   if (surface) {
     // Lambertian: albedo (sun's irradiance at the point for its normal, where the objects leave
     // it lit, + the sky's, Bruneton's (1 + n.zenith) / 2 for a tilted surface) / pi.
@@ -168,6 +174,9 @@ void main() {
     // loop of none or one pass, so that a SIMD rasteriser skips it where all its pixels read
     // the table.
     vec3 irradiance = vec3(0.0f);
+#if defined(VIEWER_SKY_VIEW) && !defined(VIEWER_HAS_OBJECTS)
+    irradiance = atmo_irradiance_from_table(viewer_irradiance, viewer_irradiance_top_m, 0.0f, mu_s);
+#else
     int own = 1;
 #ifdef VIEWER_SKY_VIEW
     own = on_object || lit < 1.0f ? 1 : 0;
@@ -179,6 +188,7 @@ void main() {
       vec3 sky_light = atmo_sky_irradiance(altitude, mu_s) * (on_object ? 0.5f * (1.0f + dot(n, zenith)) : 1.0f);
       irradiance = sun_light + sky_light;
     }
+#endif
     radiance += transmittance * albedo * irradiance / ATMO_PI;
   } else {
     radiance += transmittance * atmo_sun_disk_radiance(view, viewer_sun);
