@@ -68,6 +68,18 @@ AtmoSegment viewer_segment_along(float h, vec3 up, vec3 view, vec3 sun, float st
   return atmo_segment(h, mu, sin_mu, mu_s, nu, sun_across, max_distance_m);
 }
 
+// The light of a segment by the frame's method (the seed's and the ray-march's: single
+// scattering, so a shadow's part is all of it).
+vec3 viewer_segment_light(AtmoSegment seg, bool all_orders, OUT(vec3) transmittance) {
+#if defined(VIEWER_METHOD_SEED)
+  return atmo_seed_segment(seg, transmittance);
+#elif defined(VIEWER_METHOD_RAYMARCH)
+  return atmo_raymarch_segment(seg, transmittance);
+#else
+  return atmo_segment_radiance(seg, all_orders, transmittance);
+#endif
+}
+
 // The average of max(cos, 0) over the sun's disk for a surface whose normal makes cosine c with
 // the sun (atmo_sun_irradiance's factor, for any normal): 0 below -alpha, c above alpha.
 float viewer_disk_cos_factor(float c) {
@@ -118,9 +130,9 @@ void main() {
   // from a, which the objects keep the sun from (its multiple scattering stays: the sky still
   // lights the shadow). The view's light less T(0, a) times it is S_total - T(0,a) (S(a) -
   // T(a,b) S(b)), which tends to S_total as b - a -> 0: no step at the shadow's edge.
-  // llvmpipe runs a loop's body once even where no pixel enters it (its mask is tested at the
-  // end): without objects the sky-view frame has no segment to evaluate, so no loop at all.
-#if !defined(VIEWER_SKY_VIEW) || defined(VIEWER_HAS_OBJECTS)
+  // llvmpipe runs a loop's body once more than its pixels do (its mask is tested at the end), so
+  // without objects there is no loop: one call per pixel, none at all in the sky-view frame.
+#if defined(VIEWER_HAS_OBJECTS)
   int parts = shadowed ? 2 : 1;
   for (int k = first_part; k < parts; ++k) {
     bool whole = k == 0;
@@ -128,13 +140,7 @@ void main() {
     AtmoSegment seg = viewer_segment_along(h, viewer_up, view, viewer_sun, whole ? 0.0f : shadow.x,
                                            whole ? max_distance : shadow.y - shadow.x);
     vec3 part_transmittance;
-#if defined(VIEWER_METHOD_SEED)
-    vec3 light = atmo_seed_segment(seg, part_transmittance);  // single scattering: the shadow's is all of it
-#elif defined(VIEWER_METHOD_RAYMARCH)
-    vec3 light = atmo_raymarch_segment(seg, part_transmittance);
-#else
-    vec3 light = atmo_segment_radiance(seg, whole && VIEWER_ALL_ORDERS, part_transmittance);
-#endif
+    vec3 light = viewer_segment_light(seg, whole && VIEWER_ALL_ORDERS, part_transmittance);
     if (whole) {
       radiance = light;
       transmittance = part_transmittance;
@@ -142,6 +148,9 @@ void main() {
       removed = light;
     }
   }
+#elif !defined(VIEWER_SKY_VIEW)
+  AtmoSegment seg = viewer_segment_along(h, viewer_up, view, viewer_sun, 0.0f, surface ? d * (1.0f + viewer_hit_pad) : -1.0f);
+  radiance = viewer_segment_light(seg, VIEWER_ALL_ORDERS, transmittance);
 #endif
 #ifdef VIEWER_HAS_OBJECTS
   if (shadowed) {
@@ -176,6 +185,8 @@ void main() {
     vec3 irradiance = vec3(0.0f);
 #if defined(VIEWER_SKY_VIEW) && !defined(VIEWER_HAS_OBJECTS)
     irradiance = atmo_irradiance_from_table(viewer_irradiance, viewer_irradiance_top_m, 0.0f, mu_s);
+#elif !defined(VIEWER_HAS_OBJECTS)
+    irradiance = atmo_sun_irradiance(0.0f, mu_s) + atmo_sky_irradiance(0.0f, mu_s);
 #else
     int own = 1;
 #ifdef VIEWER_SKY_VIEW
