@@ -210,8 +210,9 @@ int main(int argc, char** argv) {
                "window: two parameter changes in a row once the scene is up (the second cancels the first's "
                "bake); --quit-after-frames counts from the second set's arrival (for tests)");
   app.add_option("--sky-view", o.sky_view,
-                 "WxH: a camera in the atmosphere takes each frame's light from a sky-view table of this size "
-                 "(e.g. 192x108: 2 reads a pixel, about 1 % p99); default: every pixel its own evaluation");
+                 "WxH: a camera in the atmosphere takes each frame's light and transmittance from a sky-view "
+                 "table of this size and the ground's irradiance from a table (e.g. 192x108: 4 reads a pixel, "
+                 "under 1 % p99); default: every pixel its own evaluation");
   app.add_option("--model", o.model,
                  "glTF object (.gltf or .glb) standing on the ground ahead-left of the horizon cameras: a file, "
                  "default (the generated mountain) or none");
