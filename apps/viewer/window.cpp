@@ -194,6 +194,7 @@ class ViewerWindow {
   std::unique_ptr<LutSet> luts_;
   std::unique_ptr<SceneRenderer> renderer_;
   bool renderer_sky_view_ = false;
+  SceneMethod renderer_method_ = SceneMethod::lut;
   std::unique_ptr<gl::detail::FloatTarget> target_;
   DisplayPass display_;
   GpuTimer timer_;
@@ -223,6 +224,7 @@ ViewerWindow::ViewerWindow(GLFWwindow* window, Events& events, const AtmosphereP
   panel_.exposure = options.exposure.value_or(10.0);
   auto_exposure_pending_ = !options.exposure;
   panel_.sky_view = options.sky_view;
+  panel_.method = options.method;
   panel_.sky_view_width = options.sky_view_width;
   panel_.sky_view_height = options.sky_view_height;
   panel_.bake_threads = worker_.threads();
@@ -251,9 +253,10 @@ bool ViewerWindow::build_renderer(const LutSet& luts, std::unique_ptr<SceneRende
   try {
     const bool sky_view = panel_.sky_view;
     out = std::make_unique<SceneRenderer>(luts, ShaderTextureFormat::float32, sky_view ? panel_.sky_view_width : 0,
-                                          sky_view ? panel_.sky_view_height : 0, options_.method, options_.all_orders,
+                                          sky_view ? panel_.sky_view_height : 0, panel_.method, options_.all_orders,
                                           options_.content);
     renderer_sky_view_ = sky_view;
+    renderer_method_ = panel_.method;
     return true;
   } catch (const Error& e) {
     panel_.bake_error = e.what();
@@ -324,12 +327,14 @@ void ViewerWindow::draw_scene(int framebuffer_width, int framebuffer_height) {
   const int height = std::max(1, int(std::lround(framebuffer_height * panel_.render_scale)));
   if (!target_ || target_->width() != width || target_->height() != height)
     target_ = std::make_unique<gl::detail::FloatTarget>(width, height, 1);
-  if (renderer_sky_view_ != panel_.sky_view) {
+  if (renderer_sky_view_ != panel_.sky_view || renderer_method_ != panel_.method) {
     std::unique_ptr<SceneRenderer> renderer;
-    if (build_renderer(*luts_, renderer))
+    if (build_renderer(*luts_, renderer)) {
       renderer_ = std::move(renderer);
-    else
-      panel_.sky_view = renderer_sky_view_;  // the checkbox back to what is drawn
+    } else {  // the checkbox and the method back to what is drawn
+      panel_.sky_view = renderer_sky_view_;
+      panel_.method = renderer_method_;
+    }
   }
   timer_.begin();
   renderer_->render_into(*target_, camera_.view());

@@ -67,6 +67,12 @@ bool sun_and_display_section(PanelState& s, Camera& camera) {
   ImGui::Checkbox(label, &s.sky_view);
   tooltip("A camera in the atmosphere takes each frame's light along the views from a table\n"
           "drawn first (4 reads a pixel, about 1 % p99); a camera in space keeps the per-pixel frame.");
+  static const char* const kMethods[] = {"lut (the tables, every order)", "seed (30 x 20 loops, single)",
+                                         "raymarch (64 samples, single)"};
+  int method = int(s.method);
+  if (ImGui::Combo("method", &method, kMethods, 3)) s.method = SceneMethod(method);
+  tooltip("What gives the light along each view (shaders/methods/ for seed and raymarch);\n"
+          "the sky-view table serves lut only. Compare the ms per frame above.");
   return auto_exposure;
 }
 

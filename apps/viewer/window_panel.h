@@ -9,6 +9,7 @@
 
 #include "atmosphere_edits.h"
 #include "camera.h"
+#include "scene.h"
 
 namespace atmolut::viewer {
 
@@ -19,6 +20,7 @@ struct PanelState {
   double render_scale = 1.0;  // of the window's framebuffer, for the scene's float target
   bool sky_view = false;      // the renderer takes the sky from a sky-view table of this size
   int sky_view_width = 192, sky_view_height = 108;
+  SceneMethod method = SceneMethod::lut;  // what gives the light along each view
   // Reported by the window each frame.
   bool has_scene = false;
   bool baking = false;
