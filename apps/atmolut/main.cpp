@@ -2,6 +2,7 @@
 // A thin layer over the library: every number comes from atmolut's public API.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -16,6 +17,7 @@
 #include <atmolut/exr.h>
 
 #include "commands.h"
+#include "compare.h"
 #include "query.h"
 
 using namespace atmolut;
@@ -105,6 +107,16 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--repeats", bench.repeats, "timing repeats (medians are reported)");
   bench_cmd->add_option("--out", bench_out, "also write the report (Markdown) here");
 
+  cli::CompareOptions compare;
+  std::optional<double> compare_max_p99;
+  auto* compare_cmd = app.add_subcommand("compare", "a test image's error against a reference image (linear EXR)");
+  compare_cmd->add_option("reference", compare.reference_path, "REFERENCE.exr")->required();
+  compare_cmd->add_option("test", compare.test_path, "TEST.exr")->required();
+  compare_cmd->add_option("--heatmap", compare.heatmap_path, "write the relative error as a PNG heat map with its scale");
+  compare_cmd->add_option("--exposure", compare.exposure, "exposure of the tone-mapped pictures for CIEDE2000 (10)");
+  compare_cmd->add_option("--max-p99", compare_max_p99,
+                          "exit 1 when the p99 relative error is above this or a test pixel is not finite");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -164,6 +176,12 @@ int main(int argc, char** argv) {
     } else if (*bench_cmd) {
       if (!bench_out.empty()) bench.out_path = bench_out;
       cli::run_bench(bench_src.load(), bench, std::cout);
+    } else if (*compare_cmd) {
+      if (compare_max_p99 && !(*compare_max_p99 >= 0.0 && std::isfinite(*compare_max_p99)))
+        throw Error("--max-p99: expected a finite number >= 0");
+      const cli::CompareResult r = cli::compare_images(compare);
+      cli::write_compare(r, compare, std::cout);
+      if (compare_max_p99 && (r.non_finite > 0 || !(r.p99 <= *compare_max_p99))) return 1;
     }
   } catch (const Error& e) {
     std::fflush(stdout);
