@@ -1,6 +1,15 @@
 # Joins "#version 410 core", the shared GLSL files in order and a main that calls the functions
 # an engine calls into one fragment shader, and has glslangValidator compile it: as it is, and
 # with ATMO_MANUAL_FILTER (the hand-blended 4D lookups).
+# Has glslangValidator compile one fragment shader; a rejection fails the test with its log.
+function(validate file)
+  execute_process(COMMAND ${VALIDATOR} -S frag ${file} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "glslangValidator rejects ${file}:\n${stdout}${stderr}")
+  endif()
+  message("glslangValidator accepts ${file}")
+endfunction()
+
 set(library "")
 foreach(file IN LISTS FILES)
   file(READ ${SHADER_DIR}/${file} text)
@@ -30,11 +39,7 @@ foreach(variant IN ITEMS plain manual_filter)
   endif()
   set(out ${OUT_DIR}/atmolut_${variant}.frag)
   file(WRITE ${out} "#version 410 core\n${defines}${library}${main}")
-  execute_process(COMMAND ${VALIDATOR} -S frag ${out} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "glslangValidator rejects ${out}:\n${stdout}${stderr}")
-  endif()
-  message("glslangValidator accepts ${out}")
+  validate(${out})
 endforeach()
 
 # The apps' display rule (apps/common/display.glsl), which the viewer's window compiles.
@@ -50,9 +55,5 @@ void main() {
   color = vec4(display_code(rgb, exposure, p.x, p.y) / 255.0, 1.0);
 }
 ")
-  execute_process(COMMAND ${VALIDATOR} -S frag ${out} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "glslangValidator rejects ${out}:\n${stdout}${stderr}")
-  endif()
-  message("glslangValidator accepts ${out}")
+  validate(${out})
 endif()
