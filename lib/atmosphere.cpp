@@ -79,10 +79,7 @@ Rgb Atmosphere::transmittance_to_sun(double r, double mu_s) const {
 }
 
 Rgb Atmosphere::sun_irradiance(double r, double mu_s) const {
-  // Average of max(cos, 0) over the disk (Bruneton 2017's smooth form): 0 below -alpha, mu_s above alpha.
-  const double alpha = params_.sun_angular_radius;
-  const double cos_factor = mu_s < -alpha ? 0.0 : (mu_s > alpha ? mu_s : (mu_s + alpha) * (mu_s + alpha) / (4.0 * alpha));
-  return params_.solar_irradiance * transmittance_to_sun(r, mu_s) * cos_factor;
+  return params_.solar_irradiance * transmittance_to_sun(r, mu_s) * sun_disk_cos_factor(mu_s, params_.sun_angular_radius);
 }
 
 }  // namespace atmolut

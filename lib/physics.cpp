@@ -105,6 +105,10 @@ Rgb sun_limb_darkening_exponent(const Rgb& wavelengths_nm) {
   return alpha;
 }
 
+double sun_disk_cos_factor(double c, double alpha) {
+  return c < -alpha ? 0.0 : (c > alpha ? c : (c + alpha) * (c + alpha) / (4.0 * alpha));
+}
+
 Rgb sun_disk_radiance(const AtmosphereParams& params, double sin_view_sun, double cos_view_sun) {
   const double sin_r = std::sin(params.sun_angular_radius);
   const double rho = sin_view_sun / sin_r;  // the fraction of the disk's radius

@@ -75,6 +75,7 @@ TEST(Compare, IdenticalOffsetAndNonFiniteImages) {
   const fs::path heat = fs::temp_directory_path() / ("atmolut_compare_" + std::to_string(::getpid()) + "_heat.png");
 
   CompareOptions o;
+  o.exposure = 10.0;
   o.reference_path = ref.string();
   o.test_path = same.string();
   CompareResult r = compare_images(o);

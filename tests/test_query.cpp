@@ -96,12 +96,16 @@ TEST(Query, MalformedInputNamesTheLine) {
 
 TEST(Query, OptionErrors) {
   cli::QueryOptions o = options();
-  EXPECT_THROW(cli::parse_samples("0", o), Error);
-  EXPECT_THROW(cli::parse_samples("30,", o), Error);
-  EXPECT_THROW(cli::parse_samples("a,b", o), Error);
-  cli::parse_samples("64,40", o);
-  EXPECT_EQ(o.in_scatter_samples, 64);
-  EXPECT_EQ(o.optical_depth_samples, 40);
+  EXPECT_THROW(cli::parse_sample_counts("0"), Error);
+  EXPECT_THROW(cli::parse_sample_counts("30,"), Error);
+  EXPECT_THROW(cli::parse_sample_counts("a,b"), Error);
+  const SeedSamples s = cli::parse_sample_counts("64,40");
+  EXPECT_EQ(s.in_scatter, 64);
+  EXPECT_EQ(s.optical_depth, 40);
+  EXPECT_EQ(cli::parse_sample_counts("12").optical_depth, 20);
+  EXPECT_EQ(cli::parse_path_count("4096"), 4096u);
+  for (const char* bad : {"0", "-5", "+5", "1e3", "4096x", "", "1000000001"})
+    EXPECT_THROW(cli::parse_path_count(bad), Error) << bad;
   EXPECT_THROW(cli::parse_method("magic"), Error);
   cli::QueryOptions seed_multiple = options(cli::Method::seed);
   seed_multiple.multiple_scattering = true;

@@ -4,6 +4,10 @@
 #include <optional>
 #include <string>
 
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
 #include <atmolut/params.h>
 #include <atmolut/bake.h>
 
@@ -20,15 +24,25 @@ struct BakeCommandOptions {
 void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options, std::ostream& out);
 
 struct RenderOptions {
-  std::string out_path = "sky.png";
-  std::string view = "sky";        // sky: fisheye looking up; space: the planet from altitude_m
-  double altitude_m = 0.0;
-  double sun_zenith_deg = 80.0;
-  int size = 256;
-  int in_scatter_samples = 32;
-  double exposure = 10.0;
-  int threads = 0;
+  std::string out_path = "sky.png";  // .exr: linear; else (.png) tone-mapped by the display rule
+  std::string view = "sky";          // sky: the fisheye looking up; else a view preset (views.h)
+  std::optional<glm::dvec3> position, direction;  // a custom camera (planet-centred metres), instead of a preset
+  double fov_deg = 60.0;                           // its vertical field of view
+  std::optional<double> altitude_m;                // the fisheye's camera altitude (default 0)
+  std::optional<double> sun_zenith_deg, sun_azimuth_deg;  // override the preset's sun (fisheye: 80, 0)
+  std::string size;                  // "WxH" or "N"; "": 256 x 256 for the fisheye, else 480 x 270
+  std::string method = "lut";        // lut | raymarch | seed | reference
+  std::string scattering = "single"; // single | multiple
+  std::string samples;               // N_in[,N_od] (seed, raymarch), or paths a pixel (reference, multiple)
+  std::string exposure = "auto";     // of a PNG: auto or a number
+  std::uint64_t seed = 1;            // of the Monte Carlo paths
+  int threads = 0;                   // 0: all cores
+  bool progress = true, progress_tty = false;
 };
+// Renders the view into options.out_path, with a summary line (and the Monte Carlo's standard
+// error) on `log`. Every option is checked before any work; throws Error.
+// "X,Y,Z": three finite numbers; throws Error naming the option.
+glm::dvec3 parse_vector(const char* option, const std::string& text);
 void run_render(const AtmosphereParams& params, const std::optional<std::string>& luts_dir,
                 const RenderOptions& options, std::ostream& log);
 

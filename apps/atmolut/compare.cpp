@@ -141,7 +141,8 @@ Lab lab_from_srgb(double r, double g, double b) {
 }
 
 CompareResult compare_images(const CompareOptions& o) {
-  if (!(o.exposure > 0.0) || !std::isfinite(o.exposure)) throw Error("--exposure: expected a finite number > 0");
+  if (o.exposure && !(*o.exposure > 0.0 && std::isfinite(*o.exposure)))
+    throw Error("--exposure: expected a finite number > 0");
   const Image ref = read_image(o.reference_path), test = read_image(o.test_path);
   if (ref.width != test.width || ref.height != test.height)
     throw Error("the images differ in size: " + std::to_string(ref.width) + "x" + std::to_string(ref.height) + " and " +
@@ -157,6 +158,7 @@ CompareResult compare_images(const CompareOptions& o) {
     throw Error(o.reference_path + ": " + std::to_string(bad_reference) + " pixels are not finite: not a reference");
   const Rgb p90 = radiance_p90(reference);
   CompareResult r;
+  r.exposure = o.exposure ? *o.exposure : auto_exposure(ref.rgb.data(), n, 3);
   r.width = ref.width;
   r.height = ref.height;
   std::vector<double> errors(n), finite, delta_e;
@@ -164,7 +166,7 @@ CompareResult compare_images(const CompareOptions& o) {
   delta_e.reserve(n);
   const auto shown = [&](const Rgb& c) {
     const glm::vec3 s = display_glsl::display_srgb_encode(
-        display_glsl::display_tone_map(glm::vec3(float(c.r), float(c.g), float(c.b)), float(o.exposure)));
+        display_glsl::display_tone_map(glm::vec3(float(c.r), float(c.g), float(c.b)), float(r.exposure)));
     return lab_from_srgb(std::clamp(double(s.x), 0.0, 1.0), std::clamp(double(s.y), 0.0, 1.0), std::clamp(double(s.z), 0.0, 1.0));
   };
   for (size_t k = 0; k < n; ++k) {
@@ -201,9 +203,9 @@ void write_compare(const CompareResult& r, const CompareOptions& o, std::ostream
                 "%dx%d pixels, %zu not finite in the test\n"
                 "relative error (largest channel, floor 1e-3 of the reference's p90): mean %.3e p95 %.3e p99 %.3e "
                 "max %.3e\n"
-                "CIEDE2000 of the tone-mapped pictures (exposure %g, no dither): p50 %.3f p99 %.3f max %.3f; %.2f %% "
+                "CIEDE2000 of the tone-mapped pictures (exposure %g%s, no dither): p50 %.3f p99 %.3f max %.3f; %.2f %% "
                 "of pixels <= 1\n",
-                r.width, r.height, r.non_finite, r.mean, r.p95, r.p99, r.max, o.exposure, r.delta_e_p50, r.delta_e_p99,
+                r.width, r.height, r.non_finite, r.mean, r.p95, r.p99, r.max, r.exposure, o.exposure ? "" : " auto", r.delta_e_p50, r.delta_e_p99,
                 r.delta_e_max, 100.0 * r.within_delta_e_1);
   out << line;
   if (!o.heatmap_path.empty())

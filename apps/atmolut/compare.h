@@ -20,7 +20,9 @@ Lab lab_from_srgb(double r, double g, double b);
 struct CompareOptions {
   std::string reference_path, test_path;
   std::string heatmap_path;       // "": none
-  double exposure = 10.0;         // of the tone-mapped pictures (display.glsl, without dither)
+  // Of the tone-mapped pictures (display.glsl, without dither); none: the reference's automatic
+  // exposure (display.h's auto_exposure), the one `render` gives a PNG.
+  std::optional<double> exposure;
 };
 struct CompareResult {
   int width = 0, height = 0;
@@ -30,6 +32,7 @@ struct CompareResult {
   double mean = 0.0, p95 = 0.0, p99 = 0.0, max = 0.0;
   double delta_e_p50 = 0.0, delta_e_p99 = 0.0, delta_e_max = 0.0;
   double within_delta_e_1 = 0.0;  // the fraction of pixels with CIEDE2000 <= 1
+  double exposure = 0.0;          // the tone-mapped pictures'
 };
 // Reads both images (the first three channels, as floats; the sizes must match) and compares
 // them; writes the heat map where one is asked for. Throws Error on unreadable or mismatched

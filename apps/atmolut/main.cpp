@@ -10,6 +10,8 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <atmolut/accuracy.h>
@@ -87,17 +89,30 @@ int main(int argc, char** argv) {
   info_cmd->add_option("path", info_path, "FILE or DIR")->required();
 
   cli::RenderOptions render;
-  std::string render_luts;
-  auto* render_cmd = app.add_subcommand("render", "render a picture of the sky (single scattering, raymarch)");
+  std::string render_luts, render_position, render_direction;
+  auto* render_cmd = app.add_subcommand("render", "render a view on the CPU by any method (PNG or linear EXR)");
   render_src.add_to(render_cmd);
-  render_cmd->add_option("--luts", render_luts, "baked folder (else baked in memory)");
-  render_cmd->add_option("--out", render.out_path, "image file (PNG, EXR, ...)");
-  render_cmd->add_option("--view", render.view, "sky (fisheye from the camera) | space (the planet)");
-  render_cmd->add_option("--altitude-m", render.altitude_m, "camera altitude");
-  render_cmd->add_option("--sun-zenith-deg", render.sun_zenith_deg, "sun zenith angle");
-  render_cmd->add_option("--size", render.size, "pixels per side");
-  render_cmd->add_option("--samples", render.in_scatter_samples, "in-scatter samples per pixel");
-  render_cmd->add_option("--exposure", render.exposure, "exposure before tone mapping");
+  render_cmd->add_option("--luts", render_luts, "baked folder (else baked in memory for lut and raymarch)");
+  render_cmd->add_option("--out", render.out_path, "image file: .png (tone-mapped) or .exr (linear, radiance / solar)");
+  render_cmd->add_option("--view", render.view,
+                         "sky (fisheye looking up) or a view preset: ground-noon, sunset, twilight, flight-10km, "
+                         "orbit-400km, space, seed-scene (docs/views.md)");
+  render_cmd->add_option("--position", render_position, "a custom camera X,Y,Z (planet-centred metres), with --direction");
+  render_cmd->add_option("--direction", render_direction, "the custom camera's view direction X,Y,Z");
+  render_cmd->add_option("--fov-deg", render.fov_deg, "the custom camera's vertical field of view (default 60)");
+  render_cmd->add_option("--altitude-m", render.altitude_m, "the sky fisheye's camera altitude (default 0)");
+  render_cmd->add_option("--sun-zenith-deg", render.sun_zenith_deg, "sun zenith angle at the camera (overrides the preset's)");
+  render_cmd->add_option("--sun-azimuth-deg", render.sun_azimuth_deg,
+                         "sun azimuth from the view's forward towards its right (overrides the preset's)");
+  render_cmd->add_option("--size", render.size, "WxH or N pixels (default 480x270; sky 256)");
+  render_cmd->add_option("--method", render.method, "lut (default) | raymarch | seed | reference");
+  render_cmd->add_option("--scattering", render.scattering, "single (default) | multiple (lut, reference: Monte Carlo)");
+  render_cmd->add_option("--samples", render.samples,
+                         "N_in[,N_od] for seed and raymarch (default 30,20); Monte Carlo paths a pixel for reference "
+                         "with --scattering multiple (default 4096)");
+  render_cmd->add_option("--seed", render.seed, "seed of the Monte Carlo paths (default 1)");
+  render_cmd->add_option("--exposure", render.exposure, "exposure of a PNG: auto (default) or a number");
+  render_cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)");
 
   cli::BenchOptions bench;
   std::string bench_out;
@@ -113,7 +128,8 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("reference", compare.reference_path, "REFERENCE.exr")->required();
   compare_cmd->add_option("test", compare.test_path, "TEST.exr")->required();
   compare_cmd->add_option("--heatmap", compare.heatmap_path, "write the relative error as a PNG heat map with its scale");
-  compare_cmd->add_option("--exposure", compare.exposure, "exposure of the tone-mapped pictures for CIEDE2000 (10)");
+  compare_cmd->add_option("--exposure", compare.exposure,
+                          "exposure of the tone-mapped pictures for CIEDE2000 (default: the reference's automatic one)");
   compare_cmd->add_option("--max-p99", compare_max_p99,
                           "exit 1 when the p99 relative error is above this or a test pixel is not finite");
 
@@ -148,19 +164,11 @@ int main(int argc, char** argv) {
         throw Error("--scattering: expected single or multiple, got \"" + scattering + "\"");
       q.multiple_scattering = scattering == "multiple";
       if (!samples.empty() && q.method == cli::Method::reference && q.multiple_scattering) {
-        size_t used = 0;
-        unsigned long long n = 0;
-        try {
-          n = std::stoull(samples, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != samples.size() || samples[0] == '-' || n < 1 || n > 1000000000ull)
-          throw Error("--samples: expected a path count from 1 to 1000000000 for --method reference --scattering "
-                      "multiple, got \"" + samples + "\"");
-        q.monte_carlo_paths = n;
+        q.monte_carlo_paths = cli::parse_path_count(samples);
       } else if (!samples.empty()) {
-        cli::parse_samples(samples, q);
+        const SeedSamples counts = cli::parse_sample_counts(samples);
+        q.in_scatter_samples = counts.in_scatter;
+        q.optical_depth_samples = counts.optical_depth;
       }
       q.seed = query_seed;
       q.threads = query_threads;
@@ -171,6 +179,9 @@ int main(int argc, char** argv) {
     } else if (*info_cmd) {
       std::cout << describe_baked(info_path);
     } else if (*render_cmd) {
+      if (!render_position.empty()) render.position = cli::parse_vector("--position", render_position);
+      if (!render_direction.empty()) render.direction = cli::parse_vector("--direction", render_direction);
+      render.progress_tty = isatty(fileno(stderr)) != 0;
       cli::run_render(render_src.load(), render_luts.empty() ? std::nullopt : std::optional(render_luts), render,
                       std::cerr);
     } else if (*bench_cmd) {

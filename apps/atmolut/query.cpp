@@ -54,7 +54,7 @@ CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith
   return out;
 }
 
-void parse_samples(const std::string& text, QueryOptions& options) {
+SeedSamples parse_sample_counts(const std::string& text) {
   auto parse_count = [&](const std::string& s) {
     size_t used = 0;
     int n = 0;
@@ -67,9 +67,24 @@ void parse_samples(const std::string& text, QueryOptions& options) {
       throw Error("--samples: expected N_in or N_in,N_od with counts from 1 to 1000000, got \"" + text + "\"");
     return n;
   };
+  SeedSamples samples;
   const size_t comma = text.find(',');
-  options.in_scatter_samples = parse_count(text.substr(0, comma));
-  if (comma != std::string::npos) options.optical_depth_samples = parse_count(text.substr(comma + 1));
+  samples.in_scatter = parse_count(text.substr(0, comma));
+  if (comma != std::string::npos) samples.optical_depth = parse_count(text.substr(comma + 1));
+  return samples;
+}
+
+std::uint64_t parse_path_count(const std::string& text) {
+  size_t used = 0;
+  unsigned long long n = 0;
+  try {
+    n = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || text[0] == '-' || text[0] == '+' || n < 1 || n > 1000000000ull)
+    throw Error("--samples: expected a Monte Carlo path count from 1 to 1000000000, got \"" + text + "\"");
+  return n;
 }
 
 namespace {

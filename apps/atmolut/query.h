@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include <atmolut/methods.h>
 #include <atmolut/params.h>
 #include <atmolut/shader_data.h>
 
@@ -39,8 +40,10 @@ struct CameraRay {
 CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith_rad, double sun_zenith_rad,
                      double azimuth_rad, double max_distance_m);
 
-// Parses "N_in" or "N_in,N_od" into the options; throws Error naming --samples.
-void parse_samples(const std::string& text, QueryOptions& options);
+// Parses "N_in" or "N_in,N_od" (each 1 to 1000000; N_od defaults to 20); throws Error naming --samples.
+SeedSamples parse_sample_counts(const std::string& text);
+// Parses a Monte Carlo path count, 1 to 1e9; throws Error naming --samples.
+std::uint64_t parse_path_count(const std::string& text);
 
 // Reads the whole CSV, evaluates every row, then writes the output. On a malformed row it
 // throws Error naming the line (the header is line 1) before anything is written.

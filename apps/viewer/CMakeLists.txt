@@ -28,7 +28,7 @@ add_custom_target(atmolut_viewer_assets ALL DEPENDS ${viewer_assets})
 # The scene, its screenshots and the window's display pass as a library too: the GL tests
 # render through it.
 add_library(atmolut_viewer_core STATIC scene_cpu.cpp scene_gl.cpp image_io.cpp benchmark.cpp display_gl.cpp
-  objects_gl.cpp)
+  objects_gl.cpp ${PROJECT_SOURCE_DIR}/apps/common/image_write.cpp)
 target_include_directories(atmolut_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/gl ${PROJECT_SOURCE_DIR}/apps/common)
 target_link_libraries(atmolut_viewer_core PUBLIC atmolut::gl atmolut::reference atmolut_viewer_objects PRIVATE

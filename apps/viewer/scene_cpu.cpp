@@ -65,8 +65,7 @@ RadianceTransmittance segment_light(const LutSet& luts, const ViewRay& ray, Scen
 
 Rgb surface_irradiance(const LutSet& luts, double r, double mu_s, double n_sun, double n_zenith, double lit) {
   const AtmosphereParams& p = luts.params();
-  const double alpha = p.sun_angular_radius;
-  const double cos_factor = n_sun < -alpha ? 0.0 : (n_sun > alpha ? n_sun : (n_sun + alpha) * (n_sun + alpha) / (4.0 * alpha));
+  const double cos_factor = sun_disk_cos_factor(n_sun, p.sun_angular_radius);
   const Rgb sun = p.solar_irradiance * luts.transmittance_to_sun(r, mu_s) * (cos_factor * lit);
   return sun + luts.sky_irradiance(r, mu_s) * (n_zenith >= 1.0 ? 1.0 : 0.5 * (1.0 + n_zenith));
 }

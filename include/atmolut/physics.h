@@ -93,6 +93,11 @@ inline Rgb exp_neg(const Rgb& optical_depth) {
 // fit over 0.4 to 1.5 um). Per channel, from the wavelengths.
 Rgb sun_limb_darkening_exponent(const Rgb& wavelengths_nm);
 
+// The average of max(cos, 0) over the sun's disk for a surface whose normal is at cosine
+// cos_normal_sun to the sun's centre (Bruneton 2017's smooth form): 0 below -alpha, the cosine
+// above alpha, (c + alpha)^2 / (4 alpha) between (alpha: the sun's angular radius).
+double sun_disk_cos_factor(double cos_normal_sun, double sun_angular_radius);
+
 // Radiance of the sun's disk before the atmosphere, along a view whose angle from the sun's
 // centre has sine sin_view_sun (the cross product's length: exact in float at these angles) and
 // cosine cos_view_sun; 0 off the disk. The limb-darkened disk is normalized so that its
