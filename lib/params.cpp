@@ -1,6 +1,8 @@
 #include "atmolut/params.h"
 
 #include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -355,21 +357,46 @@ void check_rgb_non_negative(const Rgb& v, const std::string& field) {
 
 }  // namespace
 
+// a * b, saturated at 2^64 - 1: sizes up to INT_MAX per axis cannot wrap around the budget.
+static std::uint64_t saturating_product(std::initializer_list<std::uint64_t> factors) {
+  std::uint64_t product = 1;
+  for (std::uint64_t f : factors) {
+    if (f != 0 && product > std::numeric_limits<std::uint64_t>::max() / f) return std::numeric_limits<std::uint64_t>::max();
+    product *= f;
+  }
+  return product;
+}
+
 std::uint64_t lut_set_bytes(const LutSizes& l, int channels_od) {
+  auto u = [](int n) { return static_cast<std::uint64_t>(std::max(n, 0)); };
   const std::uint64_t value_bytes = l.format == StorageFormat::float16 ? 2 : 4;
-  const std::uint64_t transmittance = std::uint64_t(l.transmittance_mu) * l.transmittance_r * channels_od * 4;
-  const std::uint64_t scattering = std::uint64_t(l.scattering_nu) * l.scattering_mu_s * l.scattering_mu *
-                                   l.scattering_r * 6 * value_bytes;
-  const std::uint64_t irradiance = std::uint64_t(l.irradiance_mu_s) * l.irradiance_r * 3 * 4;
+  const std::uint64_t transmittance = saturating_product({u(l.transmittance_mu), u(l.transmittance_r), u(channels_od), 4});
+  const std::uint64_t scattering = saturating_product(
+      {u(l.scattering_nu), u(l.scattering_mu_s), u(l.scattering_mu), u(l.scattering_r), 6, value_bytes});
+  const std::uint64_t irradiance = saturating_product({u(l.irradiance_mu_s), u(l.irradiance_r), 3, 4});
+  const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+  if (transmittance > max - scattering || transmittance + scattering > max - irradiance) return max;
   return transmittance + scattering + irradiance;
 }
 
 void validate(const AtmosphereParams& p) {
   check_positive(p.bottom_radius, "bottom_radius");
   check_positive(p.top_radius, "top_radius");
+  if (!(p.bottom_radius >= kMinBottomRadius && p.bottom_radius <= kMaxBottomRadius))
+    fail("bottom_radius", "must be in [1e-3, 1e10] metres");
   if (!(p.top_radius > p.bottom_radius)) fail("top_radius", "must be > bottom_radius");
+  if (!(p.top_radius - p.bottom_radius >= kMinRelativeThickness * p.bottom_radius))
+    fail("top_radius", "the shell must be at least 1e-7 bottom_radius thick (double precision on the sphere)");
+  if (!(p.top_radius <= kMaxTopOverBottom * p.bottom_radius)) fail("top_radius", "must be at most 10 bottom_radius");
   check_rgb_non_negative(p.solar_irradiance, "solar_irradiance");
-  for (int k = 0; k < 3; ++k) check_positive(p.wavelengths_nm[k], "wavelengths_nm");
+  for (int k = 0; k < 3; ++k)
+    if (p.solar_irradiance[k] > 1e12) fail("solar_irradiance", "must be at most 1e12");
+  for (int k = 0; k < 3; ++k) {
+    check_positive(p.wavelengths_nm[k], "wavelengths_nm");
+    // The limb darkening's exponent -0.023 + 0.292 / lambda[um] stays positive below 12.7 um.
+    if (p.wavelengths_nm[k] < 100.0 || p.wavelengths_nm[k] > 10000.0)
+      fail("wavelengths_nm", "must be in [100, 10000] nm");
+  }
   check_finite(p.sun_angular_radius, "sun_angular_radius");
   if (!(p.sun_angular_radius > 0.0 && p.sun_angular_radius <= 0.1))
     fail("sun_angular_radius", "must be in (0, 0.1] radians");
@@ -382,21 +409,36 @@ void validate(const AtmosphereParams& p) {
     const auto& c = p.component(id);
     if (!c) continue;
     const std::string name = component_name(id);
+    const std::string absorption_field = name + (id == ComponentId::mie ? ".extinction" : ".absorption");
     check_rgb_non_negative(c->scattering, name + ".scattering");
-    check_rgb_non_negative(c->absorption, name + (id == ComponentId::mie ? ".extinction" : ".absorption"));
+    check_rgb_non_negative(c->absorption, absorption_field);
+    // The density is at most 1, so coefficient x thickness bounds the vertical optical depth.
+    const double thickness = p.top_radius - p.bottom_radius;
+    for (int k = 0; k < 3; ++k) {
+      if (c->scattering[k] * thickness > kMaxOpticalDepth)
+        fail(name + ".scattering", "scattering x (top_radius - bottom_radius) must be at most 1e5 (vertical optical depth)");
+      if (c->absorption[k] * thickness > kMaxOpticalDepth)
+        fail(absorption_field, "absorption x (top_radius - bottom_radius) must be at most 1e5 (vertical optical depth)");
+    }
     const DensityProfile& d = c->density;
-    if (d.kind == DensityKind::exponential) check_positive(d.scale_height, name + ".density.scale_height");
+    if (d.kind == DensityKind::exponential) {
+      check_positive(d.scale_height, name + ".density.scale_height");
+      if (d.scale_height < 1e-6 * thickness || d.scale_height > 1e12)
+        fail(name + ".density.scale_height", "must be in [1e-6 (top_radius - bottom_radius), 1e12] metres");
+    }
     if (d.kind == DensityKind::tent) {
       check_finite(d.center, name + ".density.center");
       check_positive(d.width, name + ".density.width");
+      if (std::abs(d.center) > 1e12 || d.width < 1e-6 * thickness || d.width > 1e12)
+        fail(name + ".density", "center must be in [-1e12, 1e12] and width in [1e-6 (top_radius - bottom_radius), 1e12] metres");
     }
     if (d.kind == DensityKind::seed) {
       check_finite(d.falloff, name + ".density.falloff");
-      if (d.falloff < 0.0) fail(name + ".density.falloff", "must be >= 0");
+      if (d.falloff < 0.0 || d.falloff > 1e3) fail(name + ".density.falloff", "must be in [0, 1000]");
     }
     if (c->phase == PhaseKind::cornette_shanks || c->phase == PhaseKind::henyey_greenstein) {
       check_finite(c->g, name + ".g");
-      if (!(std::abs(c->g) < 1.0)) fail(name + ".g", "|g| must be < 1");
+      if (!(std::abs(c->g) <= kMaxPhaseG)) fail(name + ".g", "|g| must be at most 0.999");
     }
   }
   const SceneNeeds& s = p.scene;
@@ -418,7 +460,10 @@ void validate(const AtmosphereParams& p) {
     if (n < 1) fail(field, "a LUT axis must have at least 1 texel");
     if (n < 2 && std::string(field) != "luts.scattering.r")
       fail(field, "a LUT axis must have at least 2 texels");
+    if (n > kMaxLutAxis) fail(field, "a LUT axis may have at most 16384 texels");
   }
+  if (l.scattering_mu < 4 || l.scattering_mu % 2 != 0)
+    fail("luts.scattering.mu", "must be even and at least 4 (half the texels for rays to the ground)");
   if (lut_set_bytes(l, kComponentCount) > (std::uint64_t(1) << 30))
     fail("luts", "the LUT set would need more than 1 GiB");
 }

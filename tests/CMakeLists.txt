@@ -28,6 +28,13 @@ target_link_libraries(atmolut_long_tests PRIVATE atmolut::atmolut atmolut::refer
 # the same name share their properties (the long label took the accuracy entries out of CI).
 gtest_discover_tests(atmolut_long_tests TEST_PREFIX "long." NO_PRETTY_VALUES PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 
+# The command line's exit codes as a script sees them (0, 1 from compare, 2 with one line on stderr).
+if(TARGET atmolut_tool)
+  add_test(NAME cli.exit_codes COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:atmolut_tool>
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_exit_codes)
+  set_tests_properties(cli.exit_codes PROPERTIES LABELS unit TIMEOUT 300)
+endif()
+
 # The installed package works from a separate project: install to a scratch prefix, then
 # configure, build and run tests/package against it.
 add_test(NAME package.find_package

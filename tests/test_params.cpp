@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <atmolut/error.h>
 #include <atmolut/params.h>
@@ -126,7 +127,7 @@ TEST(Config, EveryValidationErrorNamesItsField) {
   expect_rejected(R"({"preset": "earth", "ozone": {"density": {"type": "tent", "width": -3}}})",
                   {"ozone.density.width", "> 0"});
   expect_rejected(R"({"preset": "earth", "mie": {"density": {"type": "gaussian"}}})", {"mie.density.type"});
-  expect_rejected(R"({"preset": "earth", "mie": {"g": 1.0}})", {"mie.g", "|g| must be < 1"});
+  expect_rejected(R"({"preset": "earth", "mie": {"g": 1.0}})", {"mie.g", "|g| must be at most 0.999"});
   expect_rejected(R"({"preset": "earth", "mie": {"g": -1.5}})", {"mie.g"});
   expect_rejected(R"({"preset": "earth", "mie": {"phase": "rayleigh"}})", {"mie.phase"});
   expect_rejected(R"({"preset": "earth", "sun_angular_radius": 0})", {"sun_angular_radius", "(0, 0.1]"});
@@ -145,6 +146,44 @@ TEST(Config, EveryValidationErrorNamesItsField) {
   expect_rejected(R"({"preset": "earth", "luts": {"transmittance": {"height": 3}}})",
                   {"luts.transmittance.height", "unknown axis"});
   expect_rejected(R"({"preset": "pluto"})", {"preset", "pluto"});
+}
+
+// Every number has a stated range (docs/configuration.md section 6), inside which every method
+// stays finite; just outside it is refused before any work, naming the field and the range.
+TEST(Config, EveryNumberHasARange) {
+  const char* e = R"({"preset": "earth", )";
+  auto j = [&](const std::string& rest) { return std::string(e) + rest + "}"; };
+  expect_rejected(j(R"("bottom_radius": 1e-300, "top_radius": 1e-299)"), {"bottom_radius", "[1e-3, 1e10]"});
+  expect_rejected(j(R"("bottom_radius": 1e300, "top_radius": 1e308)"), {"bottom_radius", "[1e-3, 1e10]"});
+  expect_rejected(j(R"("bottom_radius": 6.36e6, "top_radius": 6.3600001e6)"), {"top_radius", "1e-7"});
+  expect_rejected(j(R"("bottom_radius": 6.36e6, "top_radius": 6.4e7)"), {"top_radius", "10 bottom_radius"});
+  expect_rejected(j(R"("solar_irradiance": 1e13)"), {"solar_irradiance", "1e12"});
+  expect_rejected(j(R"("wavelengths_nm": [680, 550, 99])"), {"wavelengths_nm", "[100, 10000]"});
+  expect_rejected(j(R"("wavelengths_nm": 2e4)"), {"wavelengths_nm", "[100, 10000]"});
+  expect_rejected(j(R"("rayleigh": {"scattering": 2})"), {"rayleigh.scattering", "1e5"});  // 2 x 60 km
+  expect_rejected(j(R"("ozone": {"absorption": 1e300})"), {"ozone.absorption", "1e5"});
+  expect_rejected(j(R"("mie": {"density": {"type": "exponential", "scale_height": 0.01}})"),
+                  {"mie.density.scale_height", "1e-6"});
+  expect_rejected(j(R"("mie": {"density": {"type": "exponential", "scale_height": 1e13}})"),
+                  {"mie.density.scale_height", "1e12"});
+  expect_rejected(j(R"("ozone": {"density": {"type": "tent", "center": 1e300, "width": 15000}})"), {"ozone.density"});
+  expect_rejected(j(R"("rayleigh": {"density": {"type": "seed", "falloff": 1e4}})"), {"rayleigh.density.falloff"});
+  for (const char* g : {"0.9990001", "-0.9995", "0.999999999"})
+    expect_rejected(j(std::string(R"("mie": {"g": )") + g + "}"), {"mie.g", "0.999"});
+  expect_rejected(j(R"("luts": {"scattering": {"mu": 2}})"), {"luts.scattering.mu", "even and at least 4"});
+  expect_rejected(j(R"("luts": {"scattering": {"mu": 65}})"), {"luts.scattering.mu", "even"});
+  expect_rejected(j(R"("luts": {"transmittance": {"mu": 16385}})"), {"luts.transmittance.mu", "16384"});
+  // Sizes whose product wraps a 64-bit count around (16384^4 x 24 bytes would): still over 1 GiB.
+  expect_rejected(j(R"("luts": {"scattering": {"nu": 16384, "mu_s": 16384, "mu": 16384, "r": 16384}})"), {"luts", "1 GiB"});
+  LutSizes huge;
+  huge.scattering_nu = huge.scattering_mu_s = huge.scattering_mu = huge.scattering_r = 2147483647;
+  EXPECT_EQ(lut_set_bytes(huge, 3), std::numeric_limits<std::uint64_t>::max());
+  // The edges themselves are accepted.
+  EXPECT_NO_THROW(params_from_json(j(R"("mie": {"g": 0.999})")));
+  EXPECT_NO_THROW(params_from_json(j(R"("mie": {"g": -0.999})")));
+  EXPECT_NO_THROW(params_from_json(j(R"("bottom_radius": 1e-3, "top_radius": 2e-3)")));
+  EXPECT_NO_THROW(params_from_json(j(R"("bottom_radius": 1e10, "top_radius": 1.000001e10)")));
+  EXPECT_NO_THROW(params_from_json(j(R"("rayleigh": {"scattering": 1.6})")));
 }
 
 TEST(Config, ProgrammaticParamsAreValidatedToo) {

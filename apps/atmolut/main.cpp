@@ -194,6 +194,9 @@ int main(int argc, char** argv) {
       cli::write_compare(r, compare, std::cout);
       if (compare_max_p99 && (r.non_finite > 0 || !(r.p99 <= *compare_max_p99))) return 1;
     }
+    // Every write to stdout is checked: a full disk or a closed pipe is an error, not a success.
+    std::cout.flush();
+    if (!std::cout) throw Error("cannot write to stdout (a full disk or a closed pipe?)");
   } catch (const Error& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "atmolut: %s\n", e.what());

@@ -93,6 +93,15 @@ std::vector<std::string> preset_names();
 AtmosphereParams params_from_json(std::string_view json_text);
 AtmosphereParams load_params_file(const std::string& path);
 
+// The valid ranges validate() holds every atmosphere to (docs/configuration.md section 6): inside
+// them every method stays finite.
+inline constexpr double kMinBottomRadius = 1e-3, kMaxBottomRadius = 1e10;  // metres
+inline constexpr double kMinRelativeThickness = 1e-7;  // (top - bottom) / bottom
+inline constexpr double kMaxTopOverBottom = 10.0;
+inline constexpr double kMaxOpticalDepth = 1e5;        // coefficient x thickness, per component and channel
+inline constexpr double kMaxPhaseG = 0.999;            // |g| of a Mie phase function
+inline constexpr int kMaxLutAxis = 16384;              // texels per LUT axis
+
 // Throws Error naming the first invalid field.
 void validate(const AtmosphereParams& params);
 
@@ -102,7 +111,8 @@ std::string canonical_json(const AtmosphereParams& params);
 std::uint64_t params_hash(const AtmosphereParams& params);
 std::uint64_t fnv1a_64(std::string_view bytes);
 
-// Bytes the LUT set of these sizes takes in memory (validation caps it at 1 GiB).
+// Bytes the LUT set of these sizes takes in memory (validation caps it at 1 GiB); saturates at
+// 2^64 - 1 instead of wrapping around.
 std::uint64_t lut_set_bytes(const LutSizes& sizes, int optical_depth_channels);
 
 }  // namespace atmolut

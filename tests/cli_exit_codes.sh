@@ -1,0 +1,42 @@
+#!/bin/sh
+# The command line's exit codes, as a script sees them: 0 done, 1 compare over its bound,
+# 2 bad input or a failed write (with one line on stderr). Usage: cli_exit_codes.sh ATMOLUT SCRATCH_DIR
+tool=$1
+dir=$2
+mkdir -p "$dir"
+fails=0
+expect() {  # expect CODE DESCRIPTION COMMAND...
+  code=$1
+  what=$2
+  shift 2
+  "$@" >"$dir/out" 2>"$dir/err"
+  got=$?
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL: $what: exit $got, expected $code"
+    cat "$dir/err"
+    fails=$((fails + 1))
+  elif [ "$code" -eq 2 ] && [ "$(wc -l <"$dir/err")" -ne 1 ]; then
+    echo "FAIL: $what: expected one line on stderr"
+    cat "$dir/err"
+    fails=$((fails + 1))
+  fi
+}
+rays="altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg
+0,85,80,0"
+# A write to a full device is an error, not a success.
+if [ -w /dev/full ]; then
+  expect 2 "query > /dev/full" sh -c "printf '%s\n' '$rays' | '$tool' query --method reference >/dev/full"
+fi
+expect 2 "render --sun-zenith-deg nan" "$tool" render --method reference --view sunset --size 4x3 --sun-zenith-deg nan --out "$dir/x.png"
+expect 2 "render --size 0x0" "$tool" render --method reference --size 0x0 --out "$dir/x.png"
+expect 2 "render into a missing folder" "$tool" render --method reference --size 4x3 --out "$dir/missing/x.png"
+expect 2 "a Mie g just below 1" sh -c "echo '{\"preset\": \"earth\", \"mie\": {\"g\": 0.999999999}}' > '$dir/g.json' && '$tool' query --config '$dir/g.json' --method reference </dev/null"
+# compare: 0 whatever the difference, 1 over --max-p99, 2 on bad input.
+expect 0 "render a small reference" "$tool" render --method reference --view orbit-400km --size 8x6 --out "$dir/a.exr"
+expect 0 "compare an image with itself" "$tool" compare "$dir/a.exr" "$dir/a.exr" --max-p99 0
+expect 0 "render by seed" "$tool" render --method seed --samples 4,2 --view orbit-400km --size 8x6 --out "$dir/b.exr"
+expect 1 "compare over --max-p99" "$tool" compare "$dir/a.exr" "$dir/b.exr" --max-p99 1e-6
+expect 2 "compare a missing file" "$tool" compare "$dir/a.exr" "$dir/none.exr"
+expect 2 "compare --max-p99 nan" "$tool" compare "$dir/a.exr" "$dir/a.exr" --max-p99 nan
+[ "$fails" -eq 0 ] && echo "all exit codes as expected"
+exit "$fails"
