@@ -148,6 +148,21 @@ PreparedTables prepare_tables(const LutSet& luts, const fs::path& folder) {
 
 using namespace exr_detail;
 
+void check_lut_set_folder(const std::string& dir) {
+  if (dir.empty()) throw Error("--out: a folder is needed");
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) fail(dir, "not a usable path: " + ec.message());
+  // The folder itself, or the nearest ancestor that exists.
+  while (!fs::exists(fs::symlink_status(p, ec)) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) fail(dir, p.string() == fs::absolute(fs::path(dir), ec).string()
+                                              ? "exists and is not a folder"
+                                              : p.string() + " is not a folder: the set's folder cannot be created");
+#ifndef _WIN32
+  if (access(p.c_str(), W_OK | X_OK) != 0) fail(dir, p.string() + " is not writable");
+#endif
+}
+
 void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport& report) {
   const AtmosphereParams& params = luts.params();
   const OpticalDepthLut& lut = luts.optical_depth();

@@ -31,6 +31,10 @@ expect 2 "render --sun-zenith-deg nan" "$tool" render --method reference --view 
 expect 2 "render --size 0x0" "$tool" render --method reference --size 0x0 --out "$dir/x.png"
 expect 2 "render into a missing folder" "$tool" render --method reference --size 4x3 --out "$dir/missing/x.png"
 expect 2 "a Mie g just below 1" sh -c "echo '{\"preset\": \"earth\", \"mie\": {\"g\": 0.999999999}}' > '$dir/g.json' && '$tool' query --config '$dir/g.json' --method reference </dev/null"
+# bake checks its folder before it bakes (the script's timeout would catch a bake first).
+: >"$dir/a-file"
+expect 2 "bake into a file" "$tool" bake --out "$dir/a-file"
+expect 2 "bake under a file" "$tool" bake --out "$dir/a-file/set"
 # compare: 0 whatever the difference, 1 over --max-p99, 2 on bad input.
 expect 0 "render a small reference" "$tool" render --method reference --view orbit-400km --size 8x6 --out "$dir/a.exr"
 expect 0 "compare an image with itself" "$tool" compare "$dir/a.exr" "$dir/a.exr" --max-p99 0

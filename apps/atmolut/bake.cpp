@@ -13,6 +13,7 @@
 namespace atmolut::cli {
 
 void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options, std::ostream& out) {
+  check_lut_set_folder(options.out_dir);  // before the bake's seconds, not after them
   const auto t0 = std::chrono::steady_clock::now();
   const LutSet luts = bake(params, BakeOptions{options.threads, options.progress});
   // Each table's time is in the bake's record, which the manifest lists; the report's

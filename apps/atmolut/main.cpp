@@ -44,9 +44,13 @@ struct ParamsSource {
 // Progress on stderr, only once a bake has run for more than 2 s.
 ProgressCallback stderr_progress() {
   const auto start = std::chrono::steady_clock::now();
-  return [start, last = -1.0](std::string_view stage, double fraction) mutable {
+  return [start, last = -1.0, last_stage = std::string()](std::string_view stage, double fraction) mutable {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed > 2.0 && (fraction - last >= 0.1 || fraction >= 1.0)) {
+    if (stage != last_stage) {  // each stage from its start, its 100 % once
+      last_stage = std::string(stage);
+      last = -1.0;
+    }
+    if (elapsed > 2.0 && (fraction - last >= 0.1 || (fraction >= 1.0 && last < 1.0))) {
       std::fprintf(stderr, "atmolut: baking %.*s %3.0f %%\n", int(stage.size()), stage.data(), 100.0 * fraction);
       last = fraction;
     }

@@ -89,6 +89,10 @@ void write_sun_angle_exr(const SunAngleTable& table, const AtmosphereParams& par
 // parameters have no size for it; load_lut_set checks them against the manifest).
 SunAngleTable read_sun_angle_exr(const std::string& path, const AtmosphereParams& params, SunAngleTableKind kind);
 
+// Checks, before any bake, that write_lut_set could write into `dir`: it is a writable folder,
+// or it can be created (its nearest existing ancestor is a writable folder). Throws Error
+// naming the path and what is wrong.
+void check_lut_set_folder(const std::string& dir);
 // Writes every LUT of the set and manifest.json into `dir` (created if missing). Table files of
 // earlier bakes that this set does not hold are removed once the new manifest is in place.
 void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport& report = {});
