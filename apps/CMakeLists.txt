@@ -6,7 +6,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # The query logic as a library too, so tests can check its messages without a process.
 add_library(atmolut_cli STATIC atmolut/bake.cpp atmolut/query.cpp atmolut/render.cpp atmolut/bench.cpp
-  atmolut/compare.cpp)
+  atmolut/bench_sweep.cpp atmolut/bench_report.cpp atmolut/compare.cpp)
 target_include_directories(atmolut_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/atmolut ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(atmolut_cli PUBLIC atmolut::atmolut atmolut::reference atmolut::exr PRIVATE PkgConfig::OIIO atmolut_warnings)
 

@@ -6,7 +6,9 @@ packages=(cmake ninja-build g++ pkg-config libglm-dev libopenexr-dev libopenimag
           # atmolut::gl and the GLSL checks: a headless GL context (EGL, Mesa's llvmpipe) and glslang
           libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri glslang-tools
           # atmolut-viewer's window, its controls and its objects, and an X server for its tests
-          libglfw3-dev libimgui-dev libtinygltf-dev xvfb xauth)
+          libglfw3-dev libimgui-dev libtinygltf-dev xvfb xauth
+          # atmolut bench's chart (speed_vs_error.png)
+          gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,7 @@
 #pragma once
 // The subcommands other than query, each a thin layer over the library.
+#include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -33,10 +35,17 @@ void run_render(const AtmosphereParams& params, const std::optional<std::string>
                 const RenderOptions& options, std::ostream& log);
 
 struct BenchOptions {
-  int rays = 400;
-  int repeats = 3;
-  std::optional<std::string> out_path;
+  std::string out_dir;            // the report's folder (created; must be writable)
+  bool quick = false;             // a run of <= 60 s on 2 cores: fewer probes, sizes, bakes, paths
+  int rays = 0;                   // probes, 30 - 100000 (0: 300 with quick, 2000 without)
+  int repeats = 0;                // timing repeats, 1 - 50 (0: 3)
+  std::uint64_t monte_carlo_paths = 0;  // per view (0: 4096 with quick, 16384 without)
+  std::optional<std::string> viewer_benchmark_path;  // atmolut-viewer --benchmark's output, quoted in the report
+  std::function<void(const std::string&)> log;       // progress lines (e.g. to stderr); may be empty
+  std::string atmosphere = "earth";                 // its name in the report's title
 };
+// The speed-versus-error report (bench.h): checks the options and that out_dir is writable
+// before measuring (Error otherwise), writes the files and prints the Markdown to `out`.
 void run_bench(const AtmosphereParams& params, const BenchOptions& options, std::ostream& out);
 
 }  // namespace atmolut::cli

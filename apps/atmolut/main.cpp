@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -100,12 +101,16 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--exposure", render.exposure, "exposure before tone mapping");
 
   cli::BenchOptions bench;
-  std::string bench_out;
-  auto* bench_cmd = app.add_subcommand("bench", "bake time and speed versus error of every method");
+  std::string bench_viewer;
+  auto* bench_cmd = app.add_subcommand("bench", "speed versus error of every method, and bake times: a report in a folder");
   bench_src.add_to(bench_cmd);
-  bench_cmd->add_option("--rays", bench.rays, "view rays");
-  bench_cmd->add_option("--repeats", bench.repeats, "timing repeats (medians are reported)");
-  bench_cmd->add_option("--out", bench_out, "also write the report (Markdown) here");
+  bench_cmd->add_option("--out", bench.out_dir,
+                        "report folder (created): speed_vs_error.csv/.md/.gp/.png, probes.csv")->required();
+  bench_cmd->add_flag("--quick", bench.quick, "a short run (<= 60 s on 2 cores): fewer probes, sizes and paths");
+  bench_cmd->add_option("--rays", bench.rays, "probes, 30 - 100000 (default 2000; --quick 300)");
+  bench_cmd->add_option("--repeats", bench.repeats, "timing repeats, 1 - 50 (default 3; medians are reported)");
+  bench_cmd->add_option("--viewer-benchmark", bench_viewer,
+                        "a file with atmolut-viewer --benchmark's output, quoted in the report");
 
   cli::CompareOptions compare;
   std::optional<double> compare_max_p99;
@@ -174,7 +179,10 @@ int main(int argc, char** argv) {
       cli::run_render(render_src.load(), render_luts.empty() ? std::nullopt : std::optional(render_luts), render,
                       std::cerr);
     } else if (*bench_cmd) {
-      if (!bench_out.empty()) bench.out_path = bench_out;
+      if (!bench_viewer.empty()) bench.viewer_benchmark_path = bench_viewer;
+      bench.atmosphere = !bench_src.config_path.empty() ? std::filesystem::path(bench_src.config_path).filename().string()
+                         : bench_src.preset_name.empty() ? "earth" : bench_src.preset_name;
+      bench.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
       cli::run_bench(bench_src.load(), bench, std::cout);
     } else if (*compare_cmd) {
       if (compare_max_p99 && !(*compare_max_p99 >= 0.0 && std::isfinite(*compare_max_p99)))
