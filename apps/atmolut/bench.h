@@ -72,6 +72,7 @@ struct SweepResult {
   double mc_median_relative_se = 0.0;  // median over views of the largest channel's standard error / mean
   double mc_seconds = 0.0;
   bool threads_agree = true;           // every method gave the same bits on 1 and on all threads
+  double load_average_start = -1.0, load_average_end = -1.0;  // the machine's 1-minute load (-1: unknown)
   std::string bake_tables_md;          // the bake-time tables (optical depth; each multiple mode's stages)
 };
 SweepResult run_sweep(const AtmosphereParams& params, const SweepOptions& options);

@@ -102,13 +102,19 @@ std::string markdown_table(const std::vector<SeriesPoint>& points, int threads) 
 }  // namespace
 
 std::string sweep_csv(const std::vector<SeriesPoint>& points) {
+  // Text fields hold no comma (a reader splits on them): any is written as ';'.
+  auto field = [](std::string s) {
+    std::replace(s.begin(), s.end(), ',', ';');
+    return s;
+  };
   std::ostringstream csv;
   csv << "series,method,setting,multiple,scattering,format,reference,threads_1_ns_per_ray,threads_all_ns_per_ray,"
          "bake_s,table_bytes,err_p50,err_p99,err_max,non_finite,pareto\n";
   for (const SeriesPoint& p : points)
-    csv << printf_string("%s,%s,%s,%s,%s,%s,%s,%.10g,%.10g,%.10g,%llu,%.10g,%.10g,%.10g,%zu,%d\n", p.series.c_str(),
-                         p.method.c_str(), p.setting.c_str(), p.multiple.c_str(), p.scattering.c_str(), p.format.c_str(),
-                         p.reference.c_str(), p.ns_per_ray_1, p.ns_per_ray_all, p.bake_s,
+    csv << printf_string("%s,%s,%s,%s,%s,%s,%s,%.10g,%.10g,%.10g,%llu,%.10g,%.10g,%.10g,%zu,%d\n",
+                         field(p.series).c_str(), field(p.method).c_str(), field(p.setting).c_str(),
+                         field(p.multiple).c_str(), field(p.scattering).c_str(), field(p.format).c_str(),
+                         field(p.reference).c_str(), p.ns_per_ray_1, p.ns_per_ray_all, p.bake_s,
                          static_cast<unsigned long long>(p.table_bytes), p.error.p50, p.error.p99, p.error.max,
                          p.error.non_finite, p.pareto ? 1 : 0);
   return csv.str();
@@ -135,7 +141,13 @@ std::string sweep_markdown(const SweepResult& sweep, const ReportInputs& in, con
      << in.repeats << " repeats, 1 thread and " << in.threads
      << " threads (the machine's hardware threads), rays split in blocks; results bit-identical on 1 and "
      << in.threads << " threads: " << (sweep.threads_agree ? "yes" : "NO") << ". Bake: seconds with " << in.threads
-     << " threads; table MB as stored (optical depth float32, the in-scatter tables in the row's format). Pareto: not "
+     << " threads"
+     << (sweep.load_average_start >= 0.0
+             ? printf_string(" (the machine's 1-minute load average: %.1f at the start, %.1f at the end; a load above %d "
+                             "means other work shared the hardware threads and slowed the timings)",
+                             sweep.load_average_start, sweep.load_average_end, in.threads)
+             : std::string())
+     << "; table MB as stored (optical depth float32, the in-scatter tables in the row's format). Pareto: not "
         "dominated in both 1-thread time and p99 within its scattering group.\n\n"
      << equal_error_sentence(sweep.points) << "\n\n"
      << markdown_table(sweep.points, in.threads) << "\n"

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <stdlib.h>  // getloadavg
+
 #include <atmolut/error.h>
 #include <atmolut/methods.h>
 #include <atmolut/monte_carlo.h>
@@ -237,7 +239,7 @@ void measure_references(Sweep& s) {
   for (const auto& r : one.results) s.reference.push_back(r.radiance);
   SeriesPoint p;
   p.series = p.method = "reference";
-  p.setting = "adaptive GK, rel_tol 1e-10";
+  p.setting = "adaptive GK rel_tol 1e-10";
   p.multiple = p.format = p.reference = "-";
   p.scattering = "single";
   p.ns_per_ray_1 = one.ns_per_ray;
@@ -392,8 +394,18 @@ std::string bake_tables(const AtmosphereParams& params, const SweepOptions& o, c
 
 }  // namespace
 
+namespace {
+double load_average() {
+  double load[1];
+  return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+}
+}  // namespace
+
 SweepResult run_sweep(const AtmosphereParams& params, const SweepOptions& o) {
   SweepResult result;
+  // Other work on the machine slows every timing alike (and the 2-thread ones most): the report
+  // states the load it ran under.
+  result.load_average_start = load_average();
   Sweep s{params, o, result, {}, {}, {}, {}, o.quick ? 0.005 : 0.02};
   result.probes = bench_probes(params, o.rays);
   for (const Probe& p : result.probes) s.segs.push_back(p.segment);
@@ -435,6 +447,7 @@ SweepResult run_sweep(const AtmosphereParams& params, const SweepOptions& o) {
   });
   result.bake_tables_md = bake_tables(params, o, stages);
   mark_pareto(result.points);
+  result.load_average_end = load_average();
   return result;
 }
 
