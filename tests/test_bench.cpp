@@ -89,7 +89,7 @@ class BenchReport : public ::testing::Test {
     o.quick = true;
     o.rays = 60;
     o.repeats = 1;
-    o.monte_carlo_paths = 256;
+    o.monte_carlo_paths = 2048;
     o.viewer_benchmark_path = viewer.string();
     std::ostringstream out;
     run_bench(small_earth(), o, out);

@@ -45,6 +45,7 @@ struct SeriesPoint {
   ErrorSummary error;                  // docs/accuracy.md's radiance error (all 0 for the reference row)
   bool pareto = false;                 // on the front of its scattering group (see mark_pareto)
   std::string sizes;                   // lut: the 4D and optical-depth table sizes, for the Markdown
+  int worst_row = -1;                  // the row (probe or Monte Carlo view) of error.max
 };
 
 // Whether point a dominates b: no slower (1 thread) and no less accurate (p99), better in one.
@@ -70,6 +71,11 @@ struct SweepResult {
   int mc_views = 0;
   std::uint64_t mc_paths = 0;
   double mc_median_relative_se = 0.0;  // median over views of the largest channel's standard error / mean
+  int mc_used_views = 0;               // views whose relative standard error is <= 5 %: the all-orders errors' rows
+  std::vector<ViewAngles> mc_view_angles;
+  std::vector<double> mc_relative_se;  // per view
+  int lut_direct_probes = -1;          // probes the default set integrates directly (LutSet::uses_direct_single)
+  double lut_table_ns = 0.0, lut_direct_ns = 0.0;  // its single-scattering ns per ray (1 thread) on each part
   double mc_seconds = 0.0;
   bool threads_agree = true;           // every method gave the same bits on 1 and on all threads
   double load_average_start = -1.0, load_average_end = -1.0;  // the machine's 1-minute load (-1: unknown)

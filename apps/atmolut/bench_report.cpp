@@ -80,6 +80,23 @@ std::string equal_error_sentence(const std::vector<SeriesPoint>& points) {
   return s;
 }
 
+// Where the default set's all-orders error peaks, and how sure the Monte Carlo is there.
+std::string worst_view_sentence(const SweepResult& sweep) {
+  for (const SeriesPoint& p : sweep.points) {
+    if (!(p.method == "lut" && p.setting == "x1" && p.multiple == "fast" && p.format == "float32" && p.scattering == "all"))
+      continue;
+    if (p.worst_row < 0 || p.worst_row >= int(sweep.mc_view_angles.size())) return "";
+    const ViewAngles& v = sweep.mc_view_angles[p.worst_row];
+    const double deg = 180.0 / 3.14159265358979323846;
+    return printf_string(
+        "The default set's worst `all` view: camera %.0f m up, view zenith %.1f deg, sun zenith %.1f deg, azimuth "
+        "%.0f deg: error %.2e, where the Monte Carlo's relative standard error is %.2e (largest channel).",
+        v.altitude_m, v.view_zenith * deg, v.sun_zenith * deg, v.azimuth * deg, p.error.max,
+        sweep.mc_relative_se[p.worst_row]);
+  }
+  return "";
+}
+
 std::string markdown_table(const std::vector<SeriesPoint>& points, int threads) {
   std::ostringstream md;
   md << "| series | setting | multiple | scattering | vs | LUT sizes (nu x mu_s x mu x r, od mu x r) | ns/ray, 1 thread | ns/ray, "
@@ -129,13 +146,26 @@ std::string sweep_markdown(const SweepResult& sweep, const ReportInputs& in, con
      << "Probe set (`probes.csv`, the same every run; replay it with `atmolut query --method M < probes.csv`): "
      << sweep.probes.size() << " rays: " << kinds[0] << " random directions, " << kinds[1] << " in the horizon band, "
      << kinds[2] << " with twilight suns (cameras from the ground to space), " << kinds[3]
-     << " aerial-perspective segments cut to 10 m - 300 km.\n\n"
+     << " aerial-perspective segments cut to 10 m - 300 km"
+     << (sweep.lut_direct_probes >= 0
+             ? printf_string("; the default LUT reads %zu of them from its 4D table (%.0f ns per ray, 1 thread) and "
+                             "integrates %d directly (twilight suns, segments cut short: LutSet::uses_direct_single; "
+                             "%.0f ns per ray)",
+                             sweep.probes.size() - size_t(sweep.lut_direct_probes), sweep.lut_table_ns,
+                             sweep.lut_direct_probes, sweep.lut_direct_ns)
+             : std::string())
+     << ".\n\n"
      << "References: `single` rows against `reference_single_scattering` (adaptive Gauss-Kronrod, rel_tol 1e-10) on "
         "the probes; `all` rows (every baked order) against the Monte Carlo (`monte_carlo_radiance`, all orders) on "
      << sweep.mc_views << " of `multiple_scattering_test_views`, " << sweep.mc_paths
      << " paths each: median relative standard error "
      << printf_string("%.2e", sweep.mc_median_relative_se)
-     << " (an `all` error near it is the Monte Carlo's noise, not the table's); `all` rows are timed on the probes.\n\n"
+     << " (largest channel; an `all` error near it is the Monte Carlo's noise, not the table's). The `all` errors are "
+        "over the "
+     << sweep.mc_used_views << " views whose relative standard error is at most 5 % ("
+     << sweep.mc_views - sweep.mc_used_views
+     << " deep-twilight views, where rare paths carry the light, are left out unless none qualifies); `all` rows are "
+        "timed on the probes.\n\n"
      << "Error: docs/accuracy.md's radiance measure, |L - L_ref| / max(L_ref, 1e-3 P90), largest channel, p50 / p99 / "
         "max over the rows. Time: ns per ray, median of "
      << in.repeats << " repeats, 1 thread and " << in.threads
@@ -150,6 +180,7 @@ std::string sweep_markdown(const SweepResult& sweep, const ReportInputs& in, con
      << "; table MB as stored (optical depth float32, the in-scatter tables in the row's format). Pareto: not "
         "dominated in both 1-thread time and p99 within its scattering group.\n\n"
      << equal_error_sentence(sweep.points) << "\n\n"
+     << worst_view_sentence(sweep) << "\n\n"
      << markdown_table(sweep.points, in.threads) << "\n"
      << chart_note << "\n\n"
      << sweep.bake_tables_md;

@@ -89,10 +89,13 @@ bool same_bits(const std::vector<RadianceTransmittance>& a, const std::vector<Ra
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(RadianceTransmittance)) == 0;
 }
 
-ErrorSummary radiance_errors(const std::vector<RadianceTransmittance>& values, const std::vector<Rgb>& reference) {
+// docs/accuracy.md's radiance errors, summarised; `worst` gets the row of the largest.
+ErrorSummary radiance_errors(const std::vector<RadianceTransmittance>& values, const std::vector<Rgb>& reference,
+                             int* worst = nullptr) {
   const Rgb p90 = radiance_p90(reference);
   std::vector<double> e(values.size());
   for (size_t i = 0; i < values.size(); ++i) e[i] = radiance_error(values[i].radiance, reference[i], p90);
+  if (worst) *worst = e.empty() ? -1 : int(std::max_element(e.begin(), e.end()) - e.begin());
   return summarize_errors(e);
 }
 
@@ -191,6 +194,10 @@ std::string probes_csv(const std::vector<Probe>& probes) {
 
 namespace {
 
+// The largest relative standard error (largest channel) of a Monte Carlo view the all-orders
+// errors use.
+constexpr double kMaxMonteCarloRelativeSe = 0.05;
+
 // The state the series share: the probes, the references, the timing settings.
 struct Sweep {
   const AtmosphereParams& params;
@@ -198,8 +205,9 @@ struct Sweep {
   SweepResult& result;
   std::vector<AirSegment> segs;          // the probes' segments
   std::vector<Rgb> reference;            // single scattering on the probes
-  std::vector<AirSegment> mc_segs;       // the Monte Carlo's views
+  std::vector<AirSegment> mc_segs;       // the Monte Carlo's views the errors use (see kMaxMonteCarloRelativeSe)
   std::vector<Rgb> mc_reference;         // all orders on them
+  std::vector<int> mc_index;             // each one's index in result.mc_view_angles
   double min_repeat_s = 0.02;
 
   Clock::time_point start = Clock::now();
@@ -225,7 +233,7 @@ struct Sweep {
     p.reference = "reference_single";
     p.ns_per_ray_1 = one.ns_per_ray;
     p.ns_per_ray_all = ns_all;
-    p.error = radiance_errors(one.results, reference);
+    p.error = radiance_errors(one.results, reference, &p.worst_row);
     result.points.push_back(p);
     return result.points.back();
   }
@@ -261,16 +269,32 @@ void measure_references(Sweep& s) {
         " paths each");
   const auto t0 = Clock::now();
   std::vector<double> relative_se;
+  std::vector<AirSegment> segs;
+  std::vector<Rgb> radiance;
   for (const ViewAngles& v : views) {
     const AirSegment seg = clip_to_atmosphere(v.ray(s.params), glm::dvec3(0.0), s.params.bottom_radius, s.params.top_radius);
     const MonteCarloEstimate e = monte_carlo_radiance(s.params, seg, mc);
-    s.mc_segs.push_back(seg);
-    s.mc_reference.push_back(e.radiance);
+    segs.push_back(seg);
+    radiance.push_back(e.radiance);
     double worst = 0.0;
     for (int c = 0; c < 3; ++c)
       if (e.radiance[c] > 0.0) worst = std::max(worst, e.standard_error[c] / e.radiance[c]);
     relative_se.push_back(worst);
   }
+  // A view whose estimate is itself uncertain by more than kMaxMonteCarloRelativeSe (deep
+  // twilight, where rare paths carry the light) would measure the Monte Carlo's noise, not the
+  // table: the all-orders errors leave it out (and use every view if none is sure enough).
+  for (size_t i = 0; i < views.size(); ++i)
+    if (relative_se[i] <= kMaxMonteCarloRelativeSe) s.mc_index.push_back(int(i));
+  if (s.mc_index.empty())
+    for (size_t i = 0; i < views.size(); ++i) s.mc_index.push_back(int(i));
+  for (int i : s.mc_index) {
+    s.mc_segs.push_back(segs[i]);
+    s.mc_reference.push_back(radiance[i]);
+  }
+  s.result.mc_used_views = int(s.mc_index.size());
+  s.result.mc_view_angles = views;
+  s.result.mc_relative_se = relative_se;
   s.result.mc_seconds = seconds_since(t0);
   s.result.mc_views = int(views.size());
   s.result.mc_paths = mc.paths;
@@ -333,6 +357,15 @@ void measure_lut(Sweep& s, const LutConfig& c, std::vector<StageTimes>& stages) 
   point.sizes = std::to_string(l.scattering_nu) + "x" + std::to_string(l.scattering_mu_s) + "x" +
                 std::to_string(l.scattering_mu) + "x" + std::to_string(l.scattering_r) + ", od " +
                 std::to_string(l.transmittance_mu) + "x" + std::to_string(l.transmittance_r);
+  if (c.factor == 1.0 && c.format == StorageFormat::float32 && c.mode == MultipleScattering::fast) {
+    // Where its time goes: the rays the 4D table answers, and those it integrates directly.
+    std::vector<AirSegment> table, direct;
+    for (const AirSegment& seg : s.segs) (luts->uses_direct_single(seg) ? direct : table).push_back(seg);
+    s.result.lut_direct_probes = int(direct.size());
+    const RayMethod f = [&](const AirSegment& seg) { return luts->radiance_along(seg, false); };
+    if (!table.empty()) s.result.lut_table_ns = time_method(table, 1, s.o.repeats, s.min_repeat_s, f).ns_per_ray;
+    if (!direct.empty()) s.result.lut_direct_ns = time_method(direct, 1, s.o.repeats, s.min_repeat_s, f).ns_per_ray;
+  }
   for (bool all_orders : {false, true}) {
     const RayMethod f = [&](const AirSegment& seg) { return luts->radiance_along(seg, all_orders); };
     auto [one, ns_all] = s.time_both(f, s.o.repeats);
@@ -342,14 +375,15 @@ void measure_lut(Sweep& s, const LutConfig& c, std::vector<StageTimes>& stages) 
     if (!all_orders) {
       q.scattering = "single";
       q.reference = "reference_single";
-      q.error = radiance_errors(one.results, s.reference);
+      q.error = radiance_errors(one.results, s.reference, &q.worst_row);
     } else {
       // Timed on the probes like every row; the error on the Monte Carlo's views.
       q.scattering = "all";
       q.reference = "monte_carlo";
       std::vector<RadianceTransmittance> values(s.mc_segs.size());
       for (size_t i = 0; i < values.size(); ++i) values[i] = luts->radiance_along(s.mc_segs[i], true);
-      q.error = radiance_errors(values, s.mc_reference);
+      q.error = radiance_errors(values, s.mc_reference, &q.worst_row);
+      if (q.worst_row >= 0) q.worst_row = s.mc_index[q.worst_row];
     }
     s.result.points.push_back(q);
   }
@@ -406,7 +440,7 @@ SweepResult run_sweep(const AtmosphereParams& params, const SweepOptions& o) {
   // Other work on the machine slows every timing alike (and the 2-thread ones most): the report
   // states the load it ran under.
   result.load_average_start = load_average();
-  Sweep s{params, o, result, {}, {}, {}, {}, o.quick ? 0.005 : 0.02};
+  Sweep s{params, o, result, {}, {}, {}, {}, {}, o.quick ? 0.005 : 0.02};
   result.probes = bench_probes(params, o.rays);
   for (const Probe& p : result.probes) s.segs.push_back(p.segment);
   measure_references(s);
