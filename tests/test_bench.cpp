@@ -168,7 +168,7 @@ TEST_F(BenchReport, WritesTheMarkdownTheChartAndQuotesTheViewer) {
   const std::string md = read_file(report() / "speed_vs_error.md");
   EXPECT_EQ(md, stdout_);
   for (const char* text : {"Probe set", "At equal error", "| seed | 30/20 |", "Optical-depth LUT bake",
-                           "In-scatter bake", "## Viewer", "12.5 ms per frame (test text)"})
+                           "In-scatter bake", "## Sky pass", "LutSet::SkyPass", "## Viewer", "12.5 ms per frame (test text)"})
     EXPECT_NE(md.find(text), std::string::npos) << text;
   const std::string gp = read_file(report() / "speed_vs_error.gp");
   EXPECT_NE(gp.find("set logscale xy"), std::string::npos);

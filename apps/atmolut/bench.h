@@ -80,6 +80,7 @@ struct SweepResult {
   bool threads_agree = true;           // every method gave the same bits on 1 and on all threads
   double load_average_start = -1.0, load_average_end = -1.0;  // the machine's 1-minute load (-1: unknown)
   std::string bake_tables_md;          // the bake-time tables (optical depth; each multiple mode's stages)
+  std::string sky_pass_md;             // the default set in one camera's sky pass, against seed
 };
 SweepResult run_sweep(const AtmosphereParams& params, const SweepOptions& options);
 

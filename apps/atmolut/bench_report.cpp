@@ -183,7 +183,7 @@ std::string sweep_markdown(const SweepResult& sweep, const ReportInputs& in, con
      << worst_view_sentence(sweep) << "\n\n"
      << markdown_table(sweep.points, in.threads) << "\n"
      << chart_note << "\n\n"
-     << sweep.bake_tables_md;
+     << sweep.bake_tables_md << sweep.sky_pass_md;
   if (!in.viewer_benchmark.empty())
     md << "\n## Viewer (`atmolut-viewer --benchmark`)\n\n```text\n" << in.viewer_benchmark
        << (in.viewer_benchmark.back() == '\n' ? "" : "\n") << "```\n";

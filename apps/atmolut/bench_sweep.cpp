@@ -314,6 +314,55 @@ struct StageTimes {
   std::vector<double> total, optical_depth, multiple, single, irradiance;
 };
 
+// A sky pass as an engine runs it: one camera, neighbouring pixels in scanline order, so the
+// lookups share cache lines (the probes above miss the cache on most texels). 64 x 64 directions
+// over the upper hemisphere from 1 m up, the sun 45 degrees from the zenith: the 4D table answers
+// every ray. Through radiance_along, through LutSet::SkyPass (the camera's and the sun's parts
+// once per pass, its set-up counted), and seed 30/20; one thread.
+std::string sky_pass_table(const AtmosphereParams& params, const LutSet& luts, int repeats) {
+  std::vector<ViewRay> rays;
+  std::vector<AirSegment> segs;
+  for (int row = 0; row < 64; ++row)
+    for (int col = 0; col < 64; ++col) {
+      const double zenith = (row + 0.5) / 64.0 * 0.5 * std::numbers::pi, azimuth = (col + 0.5) / 64.0 * 2.0 * std::numbers::pi;
+      rays.push_back(view_ray_from_angles(params.bottom_radius, 1.0, zenith, std::numbers::pi / 4.0, azimuth, -1.0));
+      segs.push_back(clip_to_atmosphere(rays.back(), glm::dvec3(0.0), params.bottom_radius, params.top_radius));
+    }
+  std::vector<Rgb> reference;
+  for (const AirSegment& seg : segs) reference.push_back(reference_single_scattering(params, seg).radiance);
+  std::ostringstream md;
+  md << "\n## Sky pass: " << segs.size() << " neighbouring pixels of one camera (1 m up, sun 45 deg from the zenith), "
+     << "single scattering, one thread, median of " << repeats << "\n\n"
+     << "| method | ns / ray | p50 | p99 | max | non-finite |\n|---|---|---|---|---|---|\n";
+  // `pass` runs the whole pass (set-up included) into results.
+  auto row = [&](const char* name, const std::function<void(std::vector<RadianceTransmittance>&)>& pass) {
+    std::vector<RadianceTransmittance> results(segs.size());
+    std::vector<double> ns;
+    pass(results);  // warm-up
+    for (int k = 0; k < repeats; ++k) {
+      const auto t0 = Clock::now();
+      pass(results);
+      ns.push_back(seconds_since(t0) * 1e9 / double(segs.size()));
+    }
+    const ErrorSummary e = radiance_errors(results, reference);
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.2e | %.2e | %.2e | %zu |\n", name, median(ns), e.p50, e.p99, e.max,
+                  e.non_finite);
+    md << line;
+  };
+  row("lut (radiance_along)", [&](auto& out) {
+    for (size_t i = 0; i < segs.size(); ++i) out[i] = luts.radiance_along(segs[i], false);
+  });
+  row("lut (LutSet::SkyPass)", [&](auto& out) {
+    const LutSet::SkyPass pass = luts.sky_pass(rays[0].origin, rays[0].sun_direction);
+    for (size_t i = 0; i < rays.size(); ++i) out[i] = pass.radiance(rays[i].direction, false);
+  });
+  row("seed 30/20", [&](auto& out) {
+    for (size_t i = 0; i < segs.size(); ++i) out[i] = seed_single_scattering(params, segs[i], {30, 20});
+  });
+  return md.str();
+}
+
 void measure_lut(Sweep& s, const LutConfig& c, std::vector<StageTimes>& stages) {
   AtmosphereParams p = s.params;
   p.luts = scaled_sizes(p.luts, c.factor);
@@ -365,6 +414,7 @@ void measure_lut(Sweep& s, const LutConfig& c, std::vector<StageTimes>& stages) 
     const RayMethod f = [&](const AirSegment& seg) { return luts->radiance_along(seg, false); };
     if (!table.empty()) s.result.lut_table_ns = time_method(table, 1, s.o.repeats, s.min_repeat_s, f).ns_per_ray;
     if (!direct.empty()) s.result.lut_direct_ns = time_method(direct, 1, s.o.repeats, s.min_repeat_s, f).ns_per_ray;
+    s.result.sky_pass_md = sky_pass_table(p, *luts, std::max(s.o.repeats, 3));
   }
   for (bool all_orders : {false, true}) {
     const RayMethod f = [&](const AirSegment& seg) { return luts->radiance_along(seg, all_orders); };
