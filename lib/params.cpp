@@ -1,6 +1,8 @@
 #include "atmolut/params.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -124,6 +126,33 @@ AtmosphereParams preset(std::string_view name) {
 
 namespace {
 
+constexpr const char* kErrorBudgetRange =
+    "expected a relative error in (0, 1) such as 0.005, or a percentage in (0 %, 100 %) such as \"0.5%\"";
+
+}  // namespace
+
+double parse_error_budget(std::string_view text, const std::string& field) {
+  std::string s(text);
+  auto trim = [&s] {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.erase(s.begin());
+  };
+  trim();
+  const bool is_percent = !s.empty() && s.back() == '%';
+  if (is_percent) s.pop_back();
+  trim();
+  // strtod reads "nan" and "inf" too; the range check below rejects them.
+  char* end = nullptr;
+  double value = s.empty() ? std::nan("") : std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) value = std::nan("");
+  if (is_percent) value /= 100.0;
+  if (!(std::isfinite(value) && value > 0.0 && value < 1.0))
+    throw Error(field + ": " + kErrorBudgetRange + ", got \"" + std::string(text) + "\"");
+  return value;
+}
+
+namespace {
+
 [[noreturn]] void fail(const std::string& field, const std::string& what) {
   throw Error(field + ": " + what);
 }
@@ -225,7 +254,7 @@ void read_component(const json& j, ComponentId id, Component& c) {
 
 void read_scene(const json& j, SceneNeeds& s) {
   require_object(j, "scene");
-  check_keys(j, "scene", {"camera_altitude_m", "max_sun_zenith_deg", "multiple_scattering", "orders"});
+  check_keys(j, "scene", {"camera_altitude_m", "max_sun_zenith_deg", "multiple_scattering", "orders", "max_error"});
   if (j.contains("camera_altitude_m")) {
     const json& a = j["camera_altitude_m"];
     if (!a.is_array() || a.size() != 2) fail("scene.camera_altitude_m", "expected [min, max]");
@@ -243,6 +272,15 @@ void read_scene(const json& j, SceneNeeds& s) {
     else {
       s.orders = read_int(o, "scene.orders");
       if (s.orders < 1 || s.orders > 16) fail("scene.orders", "must be \"auto\" or 1 to 16");
+    }
+  }
+  if (j.contains("max_error")) {
+    const json& e = j["max_error"];
+    if (e.is_string()) s.max_error = parse_error_budget(e.get<std::string>(), "scene.max_error");
+    else if (e.is_null()) s.max_error = 0.0;
+    else {
+      s.max_error = read_number(e, "scene.max_error");
+      if (!(s.max_error > 0.0 && s.max_error < 1.0)) fail("scene.max_error", kErrorBudgetRange);
     }
   }
 }
@@ -408,6 +446,7 @@ void validate(const AtmosphereParams& p) {
   if (s.max_sun_zenith_deg < 90.0 || s.max_sun_zenith_deg > 180.0)
     fail("scene.max_sun_zenith_deg", "must be in [90, 180]");
   if (s.orders < 0 || s.orders > 16) fail("scene.orders", "must be \"auto\" or 1 to 16");
+  if (!(s.max_error == 0.0 || (s.max_error > 0.0 && s.max_error < 1.0))) fail("scene.max_error", kErrorBudgetRange);
   const LutSizes& l = p.luts;
   const std::pair<const char*, int> axes[] = {
       {"luts.transmittance.mu", l.transmittance_mu}, {"luts.transmittance.r", l.transmittance_r},
@@ -465,6 +504,8 @@ std::string canonical_json(const AtmosphereParams& p) {
                 {"max_sun_zenith_deg", p.scene.max_sun_zenith_deg},
                 {"multiple_scattering", name_of(p.scene.multiple_scattering)},
                 {"orders", p.scene.orders == 0 ? json("auto") : json(p.scene.orders)}};
+  // Written only when set, so that the parameters of a set baked before the field hash as before.
+  if (p.scene.max_error > 0.0) j["scene"]["max_error"] = p.scene.max_error;
   const LutSizes& l = p.luts;
   j["luts"] = {{"transmittance", {{"mu", l.transmittance_mu}, {"r", l.transmittance_r}}},
                {"scattering", {{"nu", l.scattering_nu}, {"mu_s", l.scattering_mu_s},

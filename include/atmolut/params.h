@@ -51,6 +51,9 @@ struct SceneNeeds {
   double max_sun_zenith_deg = 102.0;      // the lowest sun the scene shows
   MultipleScattering multiple_scattering = MultipleScattering::fast;
   int orders = 0;                         // exact mode: 0 = auto (until an order adds < 0.1 %)
+  // 0: bake the sizes in `luts`. Else the budget, a fraction in (0, 1), on the single-scattering
+  // radiance p99 that `atmolut bake` sizes the tables to (bake_to_error_budget, size_search.h).
+  double max_error = 0.0;
 };
 
 enum class StorageFormat { float32, float16 };
@@ -101,6 +104,10 @@ void validate(const AtmosphereParams& params);
 std::string canonical_json(const AtmosphereParams& params);
 std::uint64_t params_hash(const AtmosphereParams& params);
 std::uint64_t fnv1a_64(std::string_view bytes);
+
+// A relative error budget written "0.5%" or "0.005"; throws Error naming `field` and the range,
+// (0, 1) or (0 %, 100 %), when the text is not a finite number inside it.
+double parse_error_budget(std::string_view text, const std::string& field);
 
 // Bytes the LUT set of these sizes takes in memory (validation caps it at 1 GiB).
 std::uint64_t lut_set_bytes(const LutSizes& sizes, int optical_depth_channels);
