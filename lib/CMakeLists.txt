@@ -23,8 +23,9 @@ install(TARGETS atmolut EXPORT atmolutTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # atmolut::reference: the truth the LUTs are measured against, kept out of the core: converged
-# quadrature, the Monte Carlo, the direct methods (seed, raymarch) and the accuracy ray sets.
-add_library(atmolut_reference reference.cpp monte_carlo.cpp methods.cpp accuracy.cpp)
+# quadrature, the Monte Carlo, the direct methods (seed, raymarch), the accuracy ray sets and the
+# search of table sizes for an error budget (it measures against the reference).
+add_library(atmolut_reference reference.cpp monte_carlo.cpp methods.cpp accuracy.cpp size_search.cpp)
 add_library(atmolut::reference ALIAS atmolut_reference)
 target_link_libraries(atmolut_reference PUBLIC atmolut PRIVATE $<BUILD_INTERFACE:atmolut_warnings>)
 set_target_properties(atmolut_reference PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME reference)

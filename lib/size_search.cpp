@@ -1,0 +1,345 @@
+#include "atmolut/size_search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "atmolut/error.h"
+#include "atmolut/reference.h"
+#include "parallel.h"
+
+namespace atmolut {
+
+namespace {
+
+// The highest camera scattering_test_views draws: 10^3.22 shell thicknesses (earth 1e8 m).
+constexpr double kHighestProbeThicknesses = 1659.6;
+// The reference's tolerance, the tests' (tests/test_scattering.cpp).
+constexpr ReferenceOptions kProbeReference{1e-7, 1};
+// GL 4.1's guaranteed texture sizes (lib/shader_data.cpp): the 4D table is a 3D texture of
+// width nu x mu_s, height mu, depth r; the optical depth a 2D array of mu x r.
+constexpr int kMax3dTexels = 2048, kMax2dTexels = 16384;
+constexpr std::uint64_t kMaxSetBytes = std::uint64_t(1) << 30;  // validate()'s cap
+constexpr int kMaxBakes = 9;
+// A probe bake moves one axis by this factor (coarser; finer where the axis cannot coarsen).
+constexpr double kProbeFactor = 1.6;
+// Candidates aim below the budget, so that the p99's scatter about the model does not miss it.
+constexpr double kFirstAim = 0.95, kRetryAim = 0.92;
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g %%", 100.0 * fraction);
+  return text;
+}
+
+}  // namespace
+
+std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int count, std::uint64_t seed) {
+  const SceneNeeds& scene = params.scene;
+  const double R_g = params.bottom_radius, R_t = params.top_radius;
+  const double highest = kHighestProbeThicknesses * params.thickness();
+  const double lo = std::clamp(scene.camera_altitude_min_m, 0.0, highest);
+  const double hi = std::clamp(scene.camera_altitude_max_m, lo, highest);
+  std::vector<ViewAngles> views = scattering_test_views(params, count, seed, scene.max_sun_zenith_deg);
+  std::mt19937_64 rng(seed ^ 0x5ca1ab1eull);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double half_degree = 0.5 * std::numbers::pi / 180.0;
+  std::vector<ViewAngles> kept;
+  kept.reserve(views.size());
+  for (size_t i = 0; i < views.size(); ++i) {
+    ViewAngles v = views[i];
+    if (v.altitude_m < lo || v.altitude_m > hi) {
+      // A camera outside the declared range would read the table at its edge: redraw it inside
+      // (a quarter at the lowest camera, the rest biased low over 4 decades of the range), and
+      // keep a view near the horizon as near the new horizon.
+      const double old_horizon = std::acos(horizon_mu(R_g + v.altitude_m, R_g));
+      const double offset = v.view_zenith - old_horizon;
+      const double u = uniform(rng);
+      v.altitude_m = u < 0.25 ? lo : lo + (hi - lo) * std::pow(10.0, -4.0 * uniform(rng));
+      if (std::abs(offset) <= half_degree * (1.0 + 1e-9))
+        v.view_zenith = std::clamp(std::acos(horizon_mu(R_g + v.altitude_m, R_g)) + offset, 0.0, std::numbers::pi);
+    }
+    const AirSegment whole = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), R_g, R_t);
+    if (!whole.in_air) continue;
+    if (i % 4 == 3) v.distance_m = whole.start_distance + (0.02 + 0.96 * uniform(rng)) * whole.length;
+    kept.push_back(v);
+  }
+  return kept;
+}
+
+RadianceProbes make_radiance_probes(const AtmosphereParams& params, const std::vector<ViewAngles>& views, int threads) {
+  RadianceProbes probes;
+  for (const ViewAngles& v : views) {
+    const AirSegment s = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), params.bottom_radius, params.top_radius);
+    if (s.in_air) probes.segments.push_back(s);
+  }
+  probes.reference.resize(probes.segments.size());
+  detail::parallel_for(int(probes.segments.size()), BakeOptions{threads, {}}, "reference", [&](int i) {
+    probes.reference[i] = reference_single_scattering(params, probes.segments[i], kProbeReference).radiance;
+  });
+  probes.p90 = radiance_p90(probes.reference);
+  return probes;
+}
+
+ErrorSummary single_scattering_error(const LutSet& luts, const RadianceProbes& probes, int threads) {
+  std::vector<double> errors(probes.segments.size());
+  detail::parallel_for(int(errors.size()), BakeOptions{threads, {}}, "probes", [&](int i) {
+    const Rgb value = luts.radiance_along(probes.segments[i], /*include_multiple=*/false).radiance;
+    errors[i] = radiance_error(value, probes.reference[i], probes.p90);
+  });
+  return summarize_errors(std::move(errors));
+}
+
+// ------------------------------------------------------------------------------ the search
+
+namespace {
+
+// One searched axis: its field in LutSizes, its table and its limits.
+struct Axis {
+  const char* name;     // as in the configuration: "scattering.mu"
+  int LutSizes::*field;
+  bool optical_depth;   // which table's bytes it multiplies
+  int lo, hi;
+  int step = 1;         // sizes are multiples of it (the scattering table's mu: an even count)
+  double c = 0.0;       // the error model's coefficient: this axis adds c / n^2 to the p99
+  int floor_texels = 2; // the model is not extrapolated below this
+};
+
+// The model: p99 ~ floor + sum_i c_i / n_i^2, linear interpolation's h^2 per axis.
+struct ErrorModel {
+  std::vector<Axis> axes;
+  double floor = 0.0;
+  double predict(const LutSizes& s) const {
+    double e = floor;
+    for (const Axis& a : axes) e += a.c / (double(s.*a.field) * double(s.*a.field));
+    return e;
+  }
+};
+
+// The bytes the set takes with these sizes, as baked (a collapsed r axis holds 1 texel).
+std::uint64_t set_bytes(const AtmosphereParams& params, const LutSizes& sizes) {
+  LutSizes s = sizes;
+  if (params.scene.camera_altitude_min_m == params.scene.camera_altitude_max_m) s.scattering_r = 1;
+  if (!params.rayleigh && !params.mie) s.scattering_nu = s.scattering_mu_s = s.scattering_mu = s.scattering_r = 0;
+  return lut_set_bytes(s, int(params.modelled_components().size()));
+}
+
+std::string sizes_text(const LutSizes& s, bool with_scattering) {
+  char text[160];
+  if (with_scattering)
+    std::snprintf(text, sizeof text, "optical depth %d x %d (mu, r), scattering %dx%dx%dx%d (nu, mu_s, mu, r)",
+                  s.transmittance_mu, s.transmittance_r, s.scattering_nu, s.scattering_mu_s, s.scattering_mu,
+                  s.scattering_r);
+  else
+    std::snprintf(text, sizeof text, "optical depth %d x %d (mu, r)", s.transmittance_mu, s.transmittance_r);
+  return text;
+}
+
+// The axes the search sizes: the optical depth's two, and the scattering table's four where the
+// atmosphere scatters (r only where the scene has more than one camera altitude).
+std::vector<Axis> searched_axes(const AtmosphereParams& params) {
+  std::vector<Axis> axes = {{"transmittance.mu", &LutSizes::transmittance_mu, true, 2, kMax2dTexels},
+                            {"transmittance.r", &LutSizes::transmittance_r, true, 2, kMax2dTexels}};
+  if (!params.rayleigh && !params.mie) return axes;
+  axes.push_back({"scattering.nu", &LutSizes::scattering_nu, false, 2, kMax3dTexels / 2});
+  axes.push_back({"scattering.mu_s", &LutSizes::scattering_mu_s, false, 2, kMax3dTexels / 2});
+  // mu: an even count >= 4, half for rays to the ground, half for rays to the sky.
+  axes.push_back({"scattering.mu", &LutSizes::scattering_mu, false, 4, kMax3dTexels, 2});
+  if (params.scene.camera_altitude_min_m != params.scene.camera_altitude_max_m)
+    axes.push_back({"scattering.r", &LutSizes::scattering_r, false, 2, kMax3dTexels});
+  return axes;
+}
+
+// Sizes from shares of the error: axis i gets n_i = sqrt(c_i / share_i), within its limits and
+// never below its floor. nu x mu_s (one texture's width) is held to 2048.
+LutSizes sizes_for_shares(const ErrorModel& m, const LutSizes& base, const std::vector<double>& share) {
+  LutSizes s = base;
+  for (size_t i = 0; i < m.axes.size(); ++i) {
+    const Axis& a = m.axes[i];
+    const double n = a.c > 0.0 ? std::ceil(std::sqrt(a.c / share[i]) / a.step) * a.step : 0.0;
+    s.*a.field = int(std::clamp(n, double(std::max(a.lo, a.floor_texels)), double(a.hi)));
+  }
+  while (s.scattering_nu * s.scattering_mu_s > kMax3dTexels)
+    (s.scattering_nu > s.scattering_mu_s ? s.scattering_nu : s.scattering_mu_s) -= 1;
+  return s;
+}
+
+// The byte-minimal sizes whose modelled p99 is <= target. With the bytes a product of texels per
+// table, the optimum gives every axis of a table an equal share of the error (Lagrange: each
+// term c_i / n_i^2 is proportional to its table's bytes); the split between the two tables is
+// scanned, and within a split the shares are scaled down until clamped axes are paid for.
+std::optional<LutSizes> solve_sizes(const ErrorModel& m, const AtmosphereParams& params, double target) {
+  const double room = target - m.floor;
+  if (!(room > 0.0)) return std::nullopt;
+  int od_count = 0, sc_count = 0;
+  for (const Axis& a : m.axes)
+    if (a.c > 0.0) ++(a.optical_depth ? od_count : sc_count);
+  std::optional<LutSizes> best;
+  std::uint64_t best_bytes = 0;
+  for (int step = 1; step < 100; ++step) {
+    const double od_part = od_count == 0 ? 0.0 : sc_count == 0 ? 1.0 : step / 100.0;
+    if ((od_count == 0 || sc_count == 0) && step > 1) break;
+    std::optional<LutSizes> feasible;
+    for (double scale = 1.0; scale > 1e-4; scale *= 0.97) {
+      std::vector<double> share;
+      for (const Axis& a : m.axes)
+        share.push_back(scale * room * (a.optical_depth ? od_part / std::max(od_count, 1)
+                                                        : (1.0 - od_part) / std::max(sc_count, 1)));
+      const LutSizes s = sizes_for_shares(m, params.luts, share);
+      if (m.predict(s) <= target) {
+        feasible = s;
+        break;
+      }
+    }
+    if (!feasible) continue;
+    const std::uint64_t bytes = set_bytes(params, *feasible);
+    if (bytes > kMaxSetBytes) continue;
+    if (!best || bytes < best_bytes) best = feasible, best_bytes = bytes;
+  }
+  return best;
+}
+
+// The largest sizes within the limits (and 1 GiB): what the model predicts at best.
+double best_predicted(const ErrorModel& m, const AtmosphereParams& params) {
+  double best = m.floor;
+  for (double scale = 1.0; scale > 1e-3; scale *= 0.9) {
+    LutSizes s = params.luts;
+    for (const Axis& a : m.axes) s.*a.field = std::max(a.lo, int(a.hi * scale) / a.step * a.step);
+    while (s.scattering_nu * s.scattering_mu_s > kMax3dTexels)
+      (s.scattering_nu > s.scattering_mu_s ? s.scattering_nu : s.scattering_mu_s) -= 1;
+    if (set_bytes(params, s) <= kMaxSetBytes) return m.predict(s);
+  }
+  return best;
+}
+
+class Search {
+ public:
+  Search(const AtmosphereParams& params, const SizeSearchOptions& options)
+      : params_(params), options_(options) {}
+
+  SizeSearchResult run();
+
+ private:
+  // Bakes at `sizes` (single scattering only unless `scene_mode`) and measures the p99.
+  double measure(const LutSizes& sizes, bool scene_mode, const std::string& role, std::optional<LutSet>* keep = nullptr);
+  [[noreturn]] void fail_unreachable(const std::string& why) const;
+
+  const AtmosphereParams& params_;
+  const SizeSearchOptions& options_;
+  RadianceProbes probes_;
+  SizeSearchResult result_;
+};
+
+double Search::measure(const LutSizes& sizes, bool scene_mode, const std::string& role, std::optional<LutSet>* keep) {
+  AtmosphereParams p = params_;
+  p.luts = sizes;
+  if (!scene_mode) p.scene.multiple_scattering = MultipleScattering::none;
+  LutSet luts = bake(p, options_.bake);
+  ++result_.bakes;
+  const ErrorSummary e = single_scattering_error(luts, probes_, options_.bake.threads);
+  const double p99 = e.non_finite > 0 ? std::numeric_limits<double>::infinity() : e.p99;
+  result_.steps.push_back({sizes, p99, set_bytes(params_, sizes), role});
+  if (keep) keep->emplace(std::move(luts));
+  return p99;
+}
+
+void Search::fail_unreachable(const std::string& why) const {
+  const SizeSearchStep* best = nullptr;
+  for (const SizeSearchStep& s : result_.steps)
+    if (!best || s.p99 < best->p99) best = &s;
+  const bool scatters = params_.rayleigh || params_.mie;
+  std::string message = "max_error " + percent(options_.max_error) + " cannot be met: " + why;
+  if (best)
+    message += "; the best single-scattering radiance p99 measured was " + percent(best->p99) + " at " +
+               sizes_text(best->sizes, scatters) + " (" + std::to_string(result_.bakes) + " bakes)";
+  throw Error(message);
+}
+
+SizeSearchResult Search::run() {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(params_);
+  result_.max_error = options_.max_error;
+  probes_ = make_radiance_probes(params_, scene_probe_views(params_, options_.probe_views, options_.seed),
+                                 options_.bake.threads);
+  result_.probe_views = int(probes_.segments.size());
+  const LutSizes base = params_.luts;
+  result_.default_bytes = set_bytes(params_, base);
+
+  // The defaults, then one bake per axis with that axis alone moved by kProbeFactor: the change
+  // in the p99 gives the axis's c (e_i - e_0 = c (1/m^2 - 1/n^2)).
+  ErrorModel model;
+  model.axes = searched_axes(params_);
+  const double e0 = measure(base, false, "defaults");
+  double explained = 0.0;
+  for (Axis& a : model.axes) {
+    const int n = base.*a.field;
+    int m = int(std::lround(n / kProbeFactor / a.step)) * a.step;
+    if (m < a.lo || m == n) m = std::min(a.hi, int(std::ceil(n * kProbeFactor / a.step)) * a.step);
+    LutSizes probe = base;
+    probe.*a.field = m;
+    const double e = measure(probe, false, std::string("probe ") + a.name);
+    const double dn = 1.0 / (double(m) * m) - 1.0 / (double(n) * n);
+    a.c = std::max(0.0, (e - e0) / dn);
+    // No measurable effect down to m: the axis stays at m at least. Else the h^2 model is not
+    // trusted beyond half the coarsest size measured.
+    a.floor_texels = a.c > 0.0 ? std::max(a.lo, std::min(m, n) / 2 / a.step * a.step) : std::min(m, n);
+    explained += a.c / (double(n) * n);
+  }
+  // What the axes do not explain at the defaults (the direct integration's own error, the
+  // p99 not being a sum) is a floor no size removes.
+  model.floor = std::max(0.0, e0 - explained);
+
+  const double budget = options_.max_error;
+  std::optional<LutSet> kept;
+  double kept_p99 = 0.0;
+  LutSizes kept_sizes;
+  double correction = 1.0;  // measured / modelled p99 of the last candidate
+  for (int attempt = 0; result_.bakes < kMaxBakes; ++attempt) {
+    const double aim = (attempt == 0 || kept ? kFirstAim : kRetryAim) * budget;
+    ErrorModel scaled = model;
+    scaled.floor *= correction;
+    for (Axis& a : scaled.axes) a.c *= correction;
+    const std::optional<LutSizes> sizes = solve_sizes(scaled, params_, aim);
+    if (!sizes) {
+      if (kept) break;
+      char why[200];
+      std::snprintf(why, sizeof why, "the error model (x %.2f from the last candidate) predicts at best %s within "
+                                     "the texture limits and 1 GiB",
+                    correction, percent(best_predicted(scaled, params_)).c_str());
+      fail_unreachable(why);
+    }
+    if (kept && set_bytes(params_, *sizes) >= set_bytes(params_, kept_sizes)) break;
+    std::optional<LutSet> luts;
+    const double p99 = measure(*sizes, true, "candidate", &luts);
+    correction = p99 / std::max(model.predict(*sizes), 1e-300);
+    if (p99 <= budget) {
+      kept = std::move(luts), kept_p99 = p99, kept_sizes = *sizes;
+      // Well inside the budget: one more, smaller candidate is worth a bake.
+      if (p99 > 0.8 * budget) break;
+    } else if (kept) {
+      break;  // the smaller one missed: keep the one that met it
+    }
+  }
+  if (!kept) fail_unreachable("no candidate met it within " + std::to_string(kMaxBakes) + " bakes");
+  result_.luts = std::move(kept);
+  result_.sizes = kept_sizes;
+  result_.p99 = kept_p99;
+  result_.bytes = set_bytes(params_, kept_sizes);
+  result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::move(result_);
+}
+
+}  // namespace
+
+SizeSearchResult bake_to_error_budget(const AtmosphereParams& params, const SizeSearchOptions& options) {
+  if (!(options.max_error > 0.0 && options.max_error < 1.0))
+    throw Error("max_error: must be in (0, 1), got " + std::to_string(options.max_error));
+  if (options.probe_views < 100) throw Error("size search: at least 100 probe views");
+  return Search(params, options).run();
+}
+
+}  // namespace atmolut
