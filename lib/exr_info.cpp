@@ -88,6 +88,13 @@ void describe_set(std::ostream& s, const fs::path& dir, const json& j) {
         << ")\n";
     }
   }
+  if (j.contains("size_search") && j["size_search"].is_object()) {
+    const json& z = j["size_search"];
+    s << "  size search: max_error " << num(z, "max_error") << ", single-scattering radiance p99 "
+      << num(z, "radiance_p99") << " on " << num(z, "probe_views") << " probe views, " << num(z, "bakes")
+      << " bakes in " << num(z, "seconds") << " s; " << num(z, "bytes") << " bytes (the given sizes: "
+      << num(z, "default_bytes") << ")\n";
+  }
 }
 
 // One entry `l` of the manifest's "luts", and the header of its file.

@@ -463,6 +463,24 @@ std::string manifest_text(const LutSet& luts, const BakeReport& report, const Pr
         {"irradiance", record.irradiance_seconds}}},
       {"luts", entries},
   };
+  if (report.size_search.max_error > 0.0) {
+    const SizeSearchReport& z = report.size_search;
+    const LutSizes& l = params.luts;
+    manifest["size_search"] = {
+        {"measure", "p99 over the probe views of the single-scattering radiance error against the converged "
+                    "reference, per view the largest over channels of |L - L_ref| / max(L_ref, 1e-3 p90_c)"},
+        {"max_error", z.max_error},
+        {"radiance_p99", z.radiance_p99},
+        {"probe_views", z.probe_views},
+        {"bakes", z.bakes},
+        {"seconds", z.seconds},
+        {"sizes",
+         {{"transmittance", {{"mu", l.transmittance_mu}, {"r", l.transmittance_r}}},
+          {"scattering", {{"nu", l.scattering_nu}, {"mu_s", l.scattering_mu_s}, {"mu", l.scattering_mu},
+                          {"r", l.scattering_r}}}}},
+        {"bytes", z.bytes},
+        {"default_bytes", z.default_bytes}};
+  }
   if (holds_multiple_mie(luts)) {
     const detail::MieMieKernel& k = detail::mie_mie_kernel_table(*params.mie);
     manifest["mie_mie_kernel"] = {

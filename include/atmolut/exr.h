@@ -23,6 +23,17 @@ namespace atmolut {
 // 2: the sun-angle tables' mu_s axis affine in mu_s / (1 + |mu_s|) (1: affine in mu_s).
 inline constexpr int kFileFormatVersion = 2;
 
+// The search that sized the tables to an error budget (bake_to_error_budget, size_search.h),
+// recorded in the manifest's "size_search"; max_error 0: the sizes were given, no search.
+struct SizeSearchReport {
+  double max_error = 0.0;
+  double radiance_p99 = 0.0;  // single-scattering radiance p99 of the set on the search's probes
+  int probe_views = 0;
+  int bakes = 0;              // every bake of the search, the final one included
+  double seconds = 0.0;       // the search's wall time, the final bake included
+  std::uint64_t bytes = 0, default_bytes = 0;  // lut_set_bytes at the chosen and the given sizes
+};
+
 // What a bake measured, recorded in the manifest.
 struct BakeReport {
   double optical_depth_bake_seconds = 0.0;
@@ -30,6 +41,7 @@ struct BakeReport {
   // over `error_rays` rays; negative when not measured.
   double transmittance_error_p50 = -1.0, transmittance_error_p99 = -1.0, transmittance_error_max = -1.0;
   int error_rays = 0;
+  SizeSearchReport size_search;
 };
 
 // The header of one atmolut EXR file, read without its pixels.
