@@ -1,24 +1,67 @@
 // `atmolut bake`: bake, self-check the transmittance, write the set and say what it cost.
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <ostream>
 
 #include <atmolut/accuracy.h>
 #include <atmolut/exr.h>
 #include <atmolut/names.h>
 #include <atmolut/lut_set.h>
+#include <atmolut/size_search.h>
 
 #include "commands.h"
 
 namespace atmolut::cli {
 
-void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options, std::ostream& out) {
+namespace {
+
+// The search's line: the sizes it chose, their bytes against the given sizes', the p99 and the bakes.
+void print_search(const SizeSearchResult& r, std::ostream& out) {
+  const LutSizes& z = r.sizes;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "size search for max_error %.3g %%: optical depth %d x %d (mu, r), scattering %dx%dx%dx%d (nu, mu_s, "
+                "mu, r); %.1f MB (the given sizes: %.1f MB); single-scattering radiance p99 %.3g %% on %d probe views; "
+                "%d bakes in %.1f s\n",
+                100.0 * r.max_error, z.transmittance_mu, z.transmittance_r, z.scattering_nu, z.scattering_mu_s,
+                z.scattering_mu, z.scattering_r, double(r.bytes) / 1e6, double(r.default_bytes) / 1e6, 100.0 * r.p99, r.probe_views,
+                r.bakes, r.seconds);
+  out << line;
+  int k = 0;
+  for (const SizeSearchStep& step : r.steps) {
+    const LutSizes& t = step.sizes;
+    std::snprintf(line, sizeof line, "  bake %d (%s): %d x %d, %dx%dx%dx%d, %.1f MB: p99 %.3g %%\n", ++k,
+                  step.role.c_str(), t.transmittance_mu, t.transmittance_r, t.scattering_nu, t.scattering_mu_s,
+                  t.scattering_mu, t.scattering_r, double(step.bytes) / 1e6, 100.0 * step.p99);
+    out << line;
+  }
+}
+
+}  // namespace
+
+void run_bake(const AtmosphereParams& given, const BakeCommandOptions& options, std::ostream& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  const LutSet luts = bake(params, BakeOptions{options.threads, options.progress});
+  AtmosphereParams params = given;
+  if (options.max_error > 0.0) params.scene.max_error = options.max_error;
+  BakeReport report;
+  std::optional<LutSet> baked;
+  if (params.scene.max_error > 0.0) {
+    SizeSearchOptions search;
+    search.max_error = params.scene.max_error;
+    search.bake = BakeOptions{options.threads, options.progress};
+    SizeSearchResult r = bake_to_error_budget(params, search);
+    print_search(r, out);
+    params = r.luts->params();
+    report.size_search = {r.max_error, r.p99, r.probe_views, r.bakes, r.seconds, r.bytes, r.default_bytes};
+    baked = std::move(r.luts);
+  } else {
+    baked = bake(params, BakeOptions{options.threads, options.progress});
+  }
+  const LutSet& luts = *baked;
   // Each table's time is in the bake's record, which the manifest lists; the report's
   // optical-depth override is for a table baked apart, so the whole bake's time stays here.
   const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  BakeReport report;
   if (options.check_rays > 0) {
     const ErrorSummary e = measure_transmittance_error(luts, optical_depth_test_rays(params, options.check_rays, 1));
     report.transmittance_error_p50 = e.p50;

@@ -13,10 +13,12 @@ struct BakeCommandOptions {
   std::string out_dir;
   int threads = 0;         // 0: all cores
   int check_rays = 2000;   // rays of the transmittance self-check (0: none)
+  double max_error = 0.0;  // --max-error: > 0 overrides scene.max_error (0: the scene's)
   ProgressCallback progress;
 };
 // Bakes, writes the set (tables and manifest) and prints one line: the whole bake's time and
-// each stage's.
+// each stage's. With a budget (options.max_error or scene.max_error) the sizes come from
+// bake_to_error_budget, and a line before it gives the search's sizes, p99 and bakes.
 void run_bake(const AtmosphereParams& params, const BakeCommandOptions& options, std::ostream& out);
 
 struct RenderOptions {

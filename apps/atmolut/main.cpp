@@ -59,13 +59,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   ParamsSource bake_src, query_src, render_src, bench_src;
-  std::string bake_out;
+  std::string bake_out, bake_max_error;
   int bake_threads = 0, bake_check_rays = 2000;
   auto* bake_cmd = app.add_subcommand("bake", "bake the LUTs and write them with manifest.json");
   bake_src.add_to(bake_cmd);
   bake_cmd->add_option("--out", bake_out, "output folder")->required();
   bake_cmd->add_option("--threads", bake_threads, "worker threads (0 = all cores)");
   bake_cmd->add_option("--check-rays", bake_check_rays, "rays of the error self-check (0 = none)");
+  bake_cmd->add_option("--max-error", bake_max_error,
+                       "size the tables to this single-scattering radiance p99, e.g. 0.5% or 0.005 (overrides "
+                       "scene.max_error; docs/accuracy.md)");
 
   std::string method = "reference", scattering = "single", samples, query_luts, gl_format = "float32";
   int query_threads = 0;
@@ -136,6 +139,7 @@ int main(int argc, char** argv) {
       b.out_dir = bake_out;
       b.threads = bake_threads;
       b.check_rays = bake_check_rays;
+      if (!bake_max_error.empty()) b.max_error = parse_error_budget(bake_max_error, "--max-error");
       b.progress = stderr_progress();
       cli::run_bake(params, b, std::cout);
     } else if (*query_cmd) {
