@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -65,7 +66,7 @@ std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int co
     }
     const AirSegment whole = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), R_g, R_t);
     if (!whole.in_air) continue;
-    if (i % 4 == 3) v.distance_m = whole.start_distance + (0.02 + 0.96 * uniform(rng)) * whole.length;
+    if (i % 2 == 1) v.distance_m = whole.start_distance + (0.02 + 0.96 * uniform(rng)) * whole.length;
     kept.push_back(v);
   }
   return kept;
@@ -75,7 +76,9 @@ RadianceProbes make_radiance_probes(const AtmosphereParams& params, const std::v
   RadianceProbes probes;
   for (const ViewAngles& v : views) {
     const AirSegment s = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), params.bottom_radius, params.top_radius);
-    if (s.in_air) probes.segments.push_back(s);
+    if (!s.in_air) continue;
+    probes.segments.push_back(s);
+    probes.cut.push_back(v.distance_m >= 0.0);
   }
   probes.reference.resize(probes.segments.size());
   detail::parallel_for(int(probes.segments.size()), BakeOptions{threads, {}}, "reference", [&](int i) {
@@ -92,6 +95,37 @@ ErrorSummary single_scattering_error(const LutSet& luts, const RadianceProbes& p
     errors[i] = radiance_error(value, probes.reference[i], probes.p90);
   });
   return summarize_errors(std::move(errors));
+}
+
+// The p99 of `errors` with 95 % confidence: the order statistic that the 99th percentile of the
+// errors' distribution lies below with probability 0.95 (the count above it is binomial,
+// n 0.01 +- sqrt(n 0.01 0.99); 1.645 of those deviations fewer than n 0.01 above). Another
+// probe set drawn alike then meets what this one meets, 19 times in 20.
+double p99_upper_bound(std::vector<double> errors) {
+  for (double e : errors)
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+  if (errors.empty()) return 0.0;
+  const double n = double(errors.size());
+  const double above = std::max(0.0, 0.01 * n - 1.645 * std::sqrt(0.01 * 0.99 * n));
+  const size_t rank = std::min(errors.size() - 1, size_t(std::floor(above)));  // 0: the largest
+  std::nth_element(errors.begin(), errors.begin() + rank, errors.end(), std::greater<double>());
+  return errors[rank];
+}
+
+double search_measure(const LutSet& luts, const RadianceProbes& probes, int threads) {
+  std::vector<double> errors(probes.segments.size());
+  detail::parallel_for(int(errors.size()), BakeOptions{threads, {}}, "probes", [&](int i) {
+    const Rgb value = luts.radiance_along(probes.segments[i], /*include_multiple=*/false).radiance;
+    errors[i] = radiance_error(value, probes.reference[i], probes.p90);
+  });
+  double worst = 0.0;
+  for (int part = 0; part < 2; ++part) {
+    std::vector<double> mine;
+    for (size_t i = 0; i < errors.size(); ++i)
+      if (int(probes.cut[i]) == part) mine.push_back(errors[i]);
+    worst = std::max(worst, p99_upper_bound(std::move(mine)));
+  }
+  return worst;
 }
 
 // ------------------------------------------------------------------------------ the search
@@ -154,43 +188,71 @@ std::vector<Axis> searched_axes(const AtmosphereParams& params) {
   return axes;
 }
 
-// Sizes from shares of the error: axis i gets n_i = sqrt(c_i / share_i), within its limits and
-// never below its floor. nu x mu_s (one texture's width) is held to 2048.
-LutSizes sizes_for_shares(const ErrorModel& m, const LutSizes& base, const std::vector<double>& share) {
-  LutSizes s = base;
-  for (size_t i = 0; i < m.axes.size(); ++i) {
-    const Axis& a = m.axes[i];
-    const double n = a.c > 0.0 ? std::ceil(std::sqrt(a.c / share[i]) / a.step) * a.step : 0.0;
-    s.*a.field = int(std::clamp(n, double(std::max(a.lo, a.floor_texels)), double(a.hi)));
-  }
+int lowest_size(const Axis& a) { return std::max(a.lo, a.floor_texels); }
+
+// nu x mu_s, one texture's width, held to 2048 (the larger of the two gives way).
+void hold_texture_width(LutSizes& s) {
   while (s.scattering_nu * s.scattering_mu_s > kMax3dTexels)
     (s.scattering_nu > s.scattering_mu_s ? s.scattering_nu : s.scattering_mu_s) -= 1;
+}
+
+// The sizes for one split of the error `room`: od_part to the optical depth's axes, the rest to
+// the scattering table's, an equal share c_i / n_i^2 to each axis of a table. An axis its limits
+// hold (at its lowest size, or its largest) adds what it adds there and the other axes of its
+// table share the rest; a table with no free axis leaves its part to the other.
+std::optional<LutSizes> sizes_for_split(const ErrorModel& m, const LutSizes& base, double room, double od_part) {
+  const size_t k = m.axes.size();
+  std::vector<int> held(k, 0);  // 0: free
+  for (size_t i = 0; i < k; ++i)
+    if (m.axes[i].c <= 0.0) held[i] = lowest_size(m.axes[i]);
+  std::vector<double> share(k, 0.0);
+  for (size_t pass = 0; pass <= k; ++pass) {
+    double part[2] = {od_part * room, (1.0 - od_part) * room};  // optical depth, scattering
+    int free_axes[2] = {0, 0};
+    for (size_t i = 0; i < k; ++i) {
+      const int t = m.axes[i].optical_depth ? 0 : 1;
+      if (held[i]) part[t] -= m.axes[i].c / (double(held[i]) * held[i]);
+      else ++free_axes[t];
+    }
+    for (int t = 0; t < 2; ++t)
+      if (free_axes[t] == 0) part[1 - t] += part[t], part[t] = 0.0;
+    bool changed = false;
+    for (size_t i = 0; i < k; ++i) {
+      if (held[i]) continue;
+      const Axis& a = m.axes[i];
+      const int t = a.optical_depth ? 0 : 1;
+      share[i] = part[t] / free_axes[t];
+      if (!(share[i] > 0.0)) return std::nullopt;
+      const double n = std::sqrt(a.c / share[i]);
+      if (n < lowest_size(a)) held[i] = lowest_size(a), changed = true;
+      else if (n > a.hi) held[i] = a.hi, changed = true;
+    }
+    if (!changed) break;
+  }
+  LutSizes s = base;
+  for (size_t i = 0; i < k; ++i) {
+    const Axis& a = m.axes[i];
+    const int n = held[i] ? held[i] : int(std::ceil(std::sqrt(a.c / share[i]) / a.step)) * a.step;
+    s.*a.field = std::clamp(n, lowest_size(a), a.hi);
+  }
+  hold_texture_width(s);
   return s;
 }
 
 // The byte-minimal sizes whose modelled p99 is <= target. With the bytes a product of texels per
 // table, the optimum gives every axis of a table an equal share of the error (Lagrange: each
 // term c_i / n_i^2 is proportional to its table's bytes); the split between the two tables is
-// scanned, and within a split the shares are scaled down until clamped axes are paid for.
+// scanned. Where rounding or the texture width leaves a split above the target, its room shrinks.
 std::optional<LutSizes> solve_sizes(const ErrorModel& m, const AtmosphereParams& params, double target) {
   const double room = target - m.floor;
   if (!(room > 0.0)) return std::nullopt;
-  int od_count = 0, sc_count = 0;
-  for (const Axis& a : m.axes)
-    if (a.c > 0.0) ++(a.optical_depth ? od_count : sc_count);
   std::optional<LutSizes> best;
   std::uint64_t best_bytes = 0;
   for (int step = 1; step < 100; ++step) {
-    const double od_part = od_count == 0 ? 0.0 : sc_count == 0 ? 1.0 : step / 100.0;
-    if ((od_count == 0 || sc_count == 0) && step > 1) break;
     std::optional<LutSizes> feasible;
-    for (double scale = 1.0; scale > 1e-4; scale *= 0.97) {
-      std::vector<double> share;
-      for (const Axis& a : m.axes)
-        share.push_back(scale * room * (a.optical_depth ? od_part / std::max(od_count, 1)
-                                                        : (1.0 - od_part) / std::max(sc_count, 1)));
-      const LutSizes s = sizes_for_shares(m, params.luts, share);
-      if (m.predict(s) <= target) {
+    for (double scale = 1.0; scale > 0.5; scale *= 0.98) {
+      const std::optional<LutSizes> s = sizes_for_split(m, params.luts, scale * room, step / 100.0);
+      if (s && m.predict(*s) <= target) {
         feasible = s;
         break;
       }
@@ -209,8 +271,7 @@ double best_predicted(const ErrorModel& m, const AtmosphereParams& params) {
   for (double scale = 1.0; scale > 1e-3; scale *= 0.9) {
     LutSizes s = params.luts;
     for (const Axis& a : m.axes) s.*a.field = std::max(a.lo, int(a.hi * scale) / a.step * a.step);
-    while (s.scattering_nu * s.scattering_mu_s > kMax3dTexels)
-      (s.scattering_nu > s.scattering_mu_s ? s.scattering_nu : s.scattering_mu_s) -= 1;
+    hold_texture_width(s);
     if (set_bytes(params, s) <= kMaxSetBytes) return m.predict(s);
   }
   return best;
@@ -240,8 +301,7 @@ double Search::measure(const LutSizes& sizes, bool scene_mode, const std::string
   if (!scene_mode) p.scene.multiple_scattering = MultipleScattering::none;
   LutSet luts = bake(p, options_.bake);
   ++result_.bakes;
-  const ErrorSummary e = single_scattering_error(luts, probes_, options_.bake.threads);
-  const double p99 = e.non_finite > 0 ? std::numeric_limits<double>::infinity() : e.p99;
+  const double p99 = search_measure(luts, probes_, options_.bake.threads);
   result_.steps.push_back({sizes, p99, set_bytes(params_, sizes), role});
   if (keep) keep->emplace(std::move(luts));
   return p99;
@@ -286,7 +346,9 @@ SizeSearchResult Search::run() {
     a.c = std::max(0.0, (e - e0) / dn);
     // No measurable effect down to m: the axis stays at m at least. Else the h^2 model is not
     // trusted beyond half the coarsest size measured.
-    a.floor_texels = a.c > 0.0 ? std::max(a.lo, std::min(m, n) / 2 / a.step * a.step) : std::min(m, n);
+    // The optical depth's axes (a few percent of the bytes) never below the size measured.
+    a.floor_texels = a.c > 0.0 && !a.optical_depth ? std::max(a.lo, std::min(m, n) / 2 / a.step * a.step)
+                                                   : std::min(m, n);
     explained += a.c / (double(n) * n);
   }
   // What the axes do not explain at the defaults (the direct integration's own error, the
@@ -328,6 +390,7 @@ SizeSearchResult Search::run() {
   result_.luts = std::move(kept);
   result_.sizes = kept_sizes;
   result_.p99 = kept_p99;
+  result_.plain_p99 = single_scattering_error(*result_.luts, probes_, options_.bake.threads).p99;
   result_.bytes = set_bytes(params_, kept_sizes);
   result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return std::move(result_);

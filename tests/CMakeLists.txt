@@ -19,6 +19,12 @@ target_include_directories(atmolut_accuracy_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 # the "  # GetParam() = earth" comment that CMake would append to it.
 gtest_discover_tests(atmolut_accuracy_tests NO_PRETTY_VALUES PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
 
+# Bakes sized to an error budget: a binary of its own (it bakes some twenty small sets and
+# builds alone), in the accuracy label with the other tests against the reference.
+add_executable(atmolut_size_search_tests test_size_search.cpp)
+target_link_libraries(atmolut_size_search_tests PRIVATE atmolut::atmolut atmolut::reference GTest::gtest_main atmolut_warnings)
+gtest_discover_tests(atmolut_size_search_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
+
 # Tight Monte Carlo runs (minutes): ctest --preset long.
 add_executable(atmolut_long_tests test_monte_carlo.cpp test_multiple.cpp)
 target_compile_definitions(atmolut_long_tests PRIVATE ATMOLUT_LONG_TESTS)

@@ -16,8 +16,8 @@ namespace atmolut {
 
 // `count` probe views inside the declared scene: scattering_test_views' mix (random, near the
 // horizon, twilight) with cameras drawn inside params.scene's altitude range and suns down to its
-// lowest; a quarter of the views cut short at a random fraction of their length (those take the
-// direct integration, which reads the optical-depth table). Views whose ray misses the air are
+// lowest; every other view cut short at a random fraction of its length (those take the direct
+// integration, which reads the optical-depth table). Views whose ray misses the air are
 // left out (their error is 0 by construction).
 std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int count, std::uint64_t seed);
 
@@ -25,12 +25,19 @@ std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int co
 struct RadianceProbes {
   std::vector<AirSegment> segments;
   std::vector<Rgb> reference;  // single-scattering radiance of each segment
+  std::vector<bool> cut;       // the view was cut short (distance_m >= 0)
   Rgb p90{0.0};                // radiance_p90 of the reference
 };
 RadianceProbes make_radiance_probes(const AtmosphereParams& params, const std::vector<ViewAngles>& views,
                                     int threads = 0);
 // radiance_error per probe of luts.radiance_along(segment, /*include_multiple=*/false), summarized.
 ErrorSummary single_scattering_error(const LutSet& luts, const RadianceProbes& probes, int threads = 0);
+// The search's measure: the larger, over the whole rays and over the cut segments, of that p99's
+// 95 % upper confidence bound (an order statistic a little above the p99: with 1500 probes the
+// 8th largest error, not the 15th). Where both parts have at most 1 % of their errors above a
+// value, so has any mix of them: the budget then holds for probe sets that cut more or fewer
+// rays; the bound makes it hold for another draw of the probes, not only for this one.
+double search_measure(const LutSet& luts, const RadianceProbes& probes, int threads = 0);
 
 struct SizeSearchOptions {
   double max_error = 0.005;  // the budget on the p99
@@ -39,7 +46,7 @@ struct SizeSearchOptions {
   BakeOptions bake;          // threads and progress of every bake
 };
 
-// One bake of the search: its sizes, the p99 it measured and its bytes (lut_set_bytes).
+// One bake of the search: its sizes, the p99 it measured (search_measure) and its bytes.
 struct SizeSearchStep {
   LutSizes sizes;
   double p99 = 0.0;
@@ -51,7 +58,8 @@ struct SizeSearchResult {
   std::optional<LutSet> luts;  // the bake at the chosen sizes, in the scene's own mode
   LutSizes sizes;
   double max_error = 0.0;
-  double p99 = 0.0;            // single-scattering radiance p99 of `luts` on the probes
+  double p99 = 0.0;            // search_measure of `luts` on the probes (<= max_error)
+  double plain_p99 = 0.0;      // single_scattering_error's p99 of `luts` on the probes
   int probe_views = 0;         // probes that reach the air
   int bakes = 0;               // every bake of the search, the final one included
   double seconds = 0.0;        // the whole search's wall time
