@@ -91,7 +91,8 @@ void describe_set(std::ostream& s, const fs::path& dir, const json& j) {
   if (j.contains("size_search") && j["size_search"].is_object()) {
     const json& z = j["size_search"];
     s << "  size search: max_error " << num(z, "max_error") << ", single-scattering radiance p99 "
-      << num(z, "radiance_p99") << " on " << num(z, "probe_views") << " probe views, " << num(z, "bakes")
+      << num(z, "radiance_p99") << " (worst part " << num(z, "radiance_p99_worst_part") << ") on " << num(z, "probe_views")
+      << " probe views, " << num(z, "bakes")
       << " bakes in " << num(z, "seconds") << " s; " << num(z, "bytes") << " bytes (the given sizes: "
       << num(z, "default_bytes") << ")\n";
   }

@@ -467,10 +467,13 @@ std::string manifest_text(const LutSet& luts, const BakeReport& report, const Pr
     const SizeSearchReport& z = report.size_search;
     const LutSizes& l = params.luts;
     manifest["size_search"] = {
-        {"measure", "p99 over the probe views of the single-scattering radiance error against the converged "
-                    "reference, per view the largest over channels of |L - L_ref| / max(L_ref, 1e-3 p90_c)"},
+        {"measure", "per probe view the single-scattering radiance error against the converged reference, the "
+                    "largest over channels of |L - L_ref| / max(L_ref, 1e-3 p90_c); radiance_p99 its p99 over the "
+                    "probes, radiance_p99_worst_part (<= max_error) the larger of "
+                    "the p99s over the whole rays and over the cut ones"},
         {"max_error", z.max_error},
         {"radiance_p99", z.radiance_p99},
+        {"radiance_p99_worst_part", z.radiance_p99_worst_part},
         {"probe_views", z.probe_views},
         {"bakes", z.bakes},
         {"seconds", z.seconds},

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -45,29 +44,32 @@ std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int co
   const double highest = kHighestProbeThicknesses * params.thickness();
   const double lo = std::clamp(scene.camera_altitude_min_m, 0.0, highest);
   const double hi = std::clamp(scene.camera_altitude_max_m, lo, highest);
-  std::vector<ViewAngles> views = scattering_test_views(params, count, seed, scene.max_sun_zenith_deg);
   std::mt19937_64 rng(seed ^ 0x5ca1ab1eull);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double half_degree = 0.5 * std::numbers::pi / 180.0;
   std::vector<ViewAngles> kept;
-  kept.reserve(views.size());
-  for (size_t i = 0; i < views.size(); ++i) {
-    ViewAngles v = views[i];
-    if (v.altitude_m < lo || v.altitude_m > hi) {
-      // A camera outside the declared range would read the table at its edge: redraw it inside
-      // (a quarter at the lowest camera, the rest biased low over 4 decades of the range), and
-      // keep a view near the horizon as near the new horizon.
-      const double old_horizon = std::acos(horizon_mu(R_g + v.altitude_m, R_g));
-      const double offset = v.view_zenith - old_horizon;
-      const double u = uniform(rng);
-      v.altitude_m = u < 0.25 ? lo : lo + (hi - lo) * std::pow(10.0, -4.0 * uniform(rng));
-      if (std::abs(offset) <= half_degree * (1.0 + 1e-9))
-        v.view_zenith = std::clamp(std::acos(horizon_mu(R_g + v.altitude_m, R_g)) + offset, 0.0, std::numbers::pi);
+  kept.reserve(count);
+  // Batches of scattering_test_views (seed, seed + 1, ...) until `count` views reach the air.
+  for (std::uint64_t batch = 0; int(kept.size()) < count && batch < 64; ++batch) {
+    const std::vector<ViewAngles> views = scattering_test_views(params, count, seed + batch, scene.max_sun_zenith_deg);
+    for (size_t i = 0; i < views.size() && int(kept.size()) < count; ++i) {
+      ViewAngles v = views[i];
+      if (v.altitude_m < lo || v.altitude_m > hi) {
+        // A camera outside the declared range would read the table at its edge: redraw it inside
+        // (a quarter at the lowest camera, the rest biased low over 4 decades of the range), and
+        // keep a view near the horizon as near the new horizon.
+        const double old_horizon = std::acos(horizon_mu(R_g + v.altitude_m, R_g));
+        const double offset = v.view_zenith - old_horizon;
+        const double u = uniform(rng);
+        v.altitude_m = u < 0.25 ? lo : lo + (hi - lo) * std::pow(10.0, -4.0 * uniform(rng));
+        if (std::abs(offset) <= half_degree * (1.0 + 1e-9))
+          v.view_zenith = std::clamp(std::acos(horizon_mu(R_g + v.altitude_m, R_g)) + offset, 0.0, std::numbers::pi);
+      }
+      const AirSegment whole = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), R_g, R_t);
+      if (!whole.in_air) continue;
+      if (kept.size() % 2 == 1) v.distance_m = whole.start_distance + (0.02 + 0.96 * uniform(rng)) * whole.length;
+      kept.push_back(v);
     }
-    const AirSegment whole = clip_to_atmosphere(v.ray(params), glm::dvec3(0.0), R_g, R_t);
-    if (!whole.in_air) continue;
-    if (i % 2 == 1) v.distance_m = whole.start_distance + (0.02 + 0.96 * uniform(rng)) * whole.length;
-    kept.push_back(v);
   }
   return kept;
 }
@@ -97,21 +99,6 @@ ErrorSummary single_scattering_error(const LutSet& luts, const RadianceProbes& p
   return summarize_errors(std::move(errors));
 }
 
-// The p99 of `errors` with 95 % confidence: the order statistic that the 99th percentile of the
-// errors' distribution lies below with probability 0.95 (the count above it is binomial,
-// n 0.01 +- sqrt(n 0.01 0.99); 1.645 of those deviations fewer than n 0.01 above). Another
-// probe set drawn alike then meets what this one meets, 19 times in 20.
-double p99_upper_bound(std::vector<double> errors) {
-  for (double e : errors)
-    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
-  if (errors.empty()) return 0.0;
-  const double n = double(errors.size());
-  const double above = std::max(0.0, 0.01 * n - 1.645 * std::sqrt(0.01 * 0.99 * n));
-  const size_t rank = std::min(errors.size() - 1, size_t(std::floor(above)));  // 0: the largest
-  std::nth_element(errors.begin(), errors.begin() + rank, errors.end(), std::greater<double>());
-  return errors[rank];
-}
-
 double search_measure(const LutSet& luts, const RadianceProbes& probes, int threads) {
   std::vector<double> errors(probes.segments.size());
   detail::parallel_for(int(errors.size()), BakeOptions{threads, {}}, "probes", [&](int i) {
@@ -123,7 +110,9 @@ double search_measure(const LutSet& luts, const RadianceProbes& probes, int thre
     std::vector<double> mine;
     for (size_t i = 0; i < errors.size(); ++i)
       if (int(probes.cut[i]) == part) mine.push_back(errors[i]);
-    worst = std::max(worst, p99_upper_bound(std::move(mine)));
+    if (mine.empty()) continue;
+    const ErrorSummary e = summarize_errors(std::move(mine));
+    worst = std::max(worst, e.non_finite > 0 ? std::numeric_limits<double>::infinity() : e.p99);
   }
   return worst;
 }
@@ -344,11 +333,10 @@ SizeSearchResult Search::run() {
     const double e = measure(probe, false, std::string("probe ") + a.name);
     const double dn = 1.0 / (double(m) * m) - 1.0 / (double(n) * n);
     a.c = std::max(0.0, (e - e0) / dn);
-    // No measurable effect down to m: the axis stays at m at least. Else the h^2 model is not
-    // trusted beyond half the coarsest size measured.
-    // The optical depth's axes (a few percent of the bytes) never below the size measured.
-    a.floor_texels = a.c > 0.0 && !a.optical_depth ? std::max(a.lo, std::min(m, n) / 2 / a.step * a.step)
-                                                   : std::min(m, n);
+    // The h^2 model is trusted between the sizes measured and above them, never below the
+    // coarsest: an axis of few texels (nu 4 -> 2) leaves the asymptotic range, where the error
+    // grows faster than it predicts.
+    a.floor_texels = std::min(m, n);
     explained += a.c / (double(n) * n);
   }
   // What the axes do not explain at the defaults (the direct integration's own error, the

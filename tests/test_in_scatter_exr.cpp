@@ -467,6 +467,41 @@ TEST_F(InScatterExrTest, EveryTableFloat16RoundTripEqualsTheRoundedTables) {
   EXPECT_EQ(read_json(d2 / kManifestFile)["luts"][1]["scale"], read_json(d / kManifestFile)["luts"][1]["scale"]);
 }
 
+// A set sized by bake_to_error_budget: the manifest's size_search block, info's line, and a
+// set without it (every earlier one) has no block and still loads.
+TEST_F(InScatterExrTest, ManifestRecordsTheSizeSearch) {
+  AtmosphereParams p = inscatter_params(StorageFormat::float32);
+  p.scene.max_error = 0.005;
+  const LutSet set = inscatter_set(p, all_tables(p));
+  BakeReport report;
+  report.size_search = {0.005, 0.0031, 0.0042, 2900, 9, 41.5, 123456, 654321};
+  const fs::path d = dir_ / "searched";
+  write_lut_set(set, d.string(), report);
+  const json m = read_json(d / kManifestFile);
+  const json& z = m["size_search"];
+  EXPECT_EQ(z["max_error"], 0.005);
+  EXPECT_EQ(z["radiance_p99"], 0.0031);
+  EXPECT_EQ(z["radiance_p99_worst_part"], 0.0042);
+  EXPECT_EQ(z["probe_views"], 2900);
+  EXPECT_EQ(z["bakes"], 9);
+  EXPECT_EQ(z["seconds"], 41.5);
+  EXPECT_EQ(z["bytes"], 123456);
+  EXPECT_EQ(z["default_bytes"], 654321);
+  EXPECT_EQ(z["sizes"]["scattering"]["mu"], p.luts.scattering_mu);
+  EXPECT_EQ(z["sizes"]["transmittance"]["r"], p.luts.transmittance_r);
+  EXPECT_EQ(m["parameters"]["scene"]["max_error"], 0.005);
+  EXPECT_EQ(load_lut_set(d.string(), p).params().scene.max_error, 0.005);
+  EXPECT_CONTAINS(describe_baked(d.string()),
+                  "size search: max_error 0.005, single-scattering radiance p99 0.0031 (worst part 0.0042) on 2900 probe "
+                  "views, 9 bakes");
+
+  const fs::path plain = full_set(inscatter_params(StorageFormat::float32), "plain");
+  const json mp = read_json(plain / kManifestFile);
+  EXPECT_FALSE(mp.contains("size_search"));
+  EXPECT_FALSE(mp["parameters"]["scene"].contains("max_error"));
+  EXPECT_EQ(load_lut_set(plain.string()).params().scene.max_error, 0.0);
+}
+
 TEST_F(InScatterExrTest, SetWithoutInScatterTables) {
   const AtmosphereParams p = inscatter_params(StorageFormat::float16);
   const LutSet set = inscatter_set(p, {});

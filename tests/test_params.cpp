@@ -161,6 +161,44 @@ TEST(Config, ProgrammaticParamsAreValidatedToo) {
   }
 }
 
+TEST(Config, MaxErrorIsAFractionOrAPercentage) {
+  EXPECT_DOUBLE_EQ(parse_error_budget("0.5%", "--max-error"), 0.005);
+  EXPECT_DOUBLE_EQ(parse_error_budget("0.005", "--max-error"), 0.005);
+  EXPECT_DOUBLE_EQ(parse_error_budget(" 2 % ", "--max-error"), 0.02);
+  EXPECT_DOUBLE_EQ(parse_error_budget("1e-3", "--max-error"), 0.001);
+  for (const char* bad : {"nan", "inf", "-inf", "0", "0%", "-0.5%", "1", "100%", "150%", "2", "abc", "", "%", "0.5%%",
+                          "0.5 x"}) {
+    try {
+      parse_error_budget(bad, "--max-error");
+      ADD_FAILURE() << "accepted \"" << bad << "\"";
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("--max-error: expected a relative error in (0, 1)"), std::string::npos) << m;
+      EXPECT_NE(m.find(std::string("got \"") + bad + "\""), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(params_from_json(R"({"preset": "earth", "scene": {"max_error": "0.5%"}})").scene.max_error, 0.005);
+  EXPECT_EQ(params_from_json(R"({"preset": "earth", "scene": {"max_error": 0.002}})").scene.max_error, 0.002);
+  EXPECT_EQ(params_from_json(R"({"preset": "earth", "scene": {"max_error": null}})").scene.max_error, 0.0);
+  EXPECT_EQ(preset("earth").scene.max_error, 0.0);
+  expect_rejected(R"({"preset": "earth", "scene": {"max_error": 0}})", {"scene.max_error", "(0, 1)"});
+  expect_rejected(R"({"preset": "earth", "scene": {"max_error": 1}})", {"scene.max_error", "(0, 1)"});
+  expect_rejected(R"({"preset": "earth", "scene": {"max_error": -0.01}})", {"scene.max_error", "(0, 1)"});
+  expect_rejected(R"({"preset": "earth", "scene": {"max_error": "150%"}})", {"scene.max_error", "150%"});
+  expect_rejected(R"({"preset": "earth", "scene": {"max_error": true}})", {"scene.max_error", "expected a number"});
+  AtmosphereParams p = preset("earth");
+  p.scene.max_error = 2.0;
+  EXPECT_THROW(validate(p), Error);
+  p.scene.max_error = std::nan("");
+  EXPECT_THROW(validate(p), Error);
+  // Written only when set: the parameters of a set baked before the field hash as before.
+  EXPECT_EQ(canonical_json(preset("earth")).find("max_error"), std::string::npos);
+  p.scene.max_error = 0.005;
+  EXPECT_NE(canonical_json(p).find("\"max_error\":0.005"), std::string::npos);
+  EXPECT_EQ(params_from_json(canonical_json(p)).scene.max_error, 0.005);
+  EXPECT_NE(params_hash(p), params_hash(preset("earth")));
+}
+
 TEST(Config, CanonicalJsonRoundTripsAndHashIsStable) {
   for (const std::string& name : preset_names()) {
     const AtmosphereParams p = preset(name);

@@ -34,19 +34,21 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // A probe set the search does not use: scattering_test_views with another seed, and every
-// third view cut at a random fraction of its air (the search cuts every fourth, from another
-// stream), cameras clamped into the declared range.
+// third view cut at a random fraction of its air (the search cuts every other one, from another
+// stream), cameras clamped into the declared range (the search redraws them inside it); `count`
+// views that reach the air.
 RadianceProbes second_probe_set(const AtmosphereParams& p, int count) {
-  std::vector<ViewAngles> views = scattering_test_views(p, count, 8128, p.scene.max_sun_zenith_deg);
   std::mt19937_64 rng(4242);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  for (size_t i = 0; i < views.size(); ++i) {
-    ViewAngles& v = views[i];
-    v.altitude_m = std::clamp(v.altitude_m, p.scene.camera_altitude_min_m, p.scene.camera_altitude_max_m);
-    if (i % 3 != 0) continue;
-    const AirSegment s = clip_to_atmosphere(v.ray(p), glm::dvec3(0.0), p.bottom_radius, p.top_radius);
-    if (s.in_air) v.distance_m = s.start_distance + uniform(rng) * s.length;
-  }
+  std::vector<ViewAngles> views;
+  for (std::uint64_t seed = 8128; int(views.size()) < count; ++seed)
+    for (ViewAngles v : scattering_test_views(p, count, seed, p.scene.max_sun_zenith_deg)) {
+      v.altitude_m = std::clamp(v.altitude_m, p.scene.camera_altitude_min_m, p.scene.camera_altitude_max_m);
+      const AirSegment s = clip_to_atmosphere(v.ray(p), glm::dvec3(0.0), p.bottom_radius, p.top_radius);
+      if (!s.in_air || int(views.size()) >= count) continue;
+      if (views.size() % 3 == 0) v.distance_m = s.start_distance + uniform(rng) * s.length;
+      views.push_back(v);
+    }
   return make_radiance_probes(p, views);
 }
 
@@ -80,7 +82,7 @@ void check_search(const AtmosphereParams& p, const SizeSearchResult& r, const Ra
   EXPECT_EQ(r.luts->record().multiple_scattering, p.scene.multiple_scattering);
   EXPECT_EQ(r.steps.back().sizes.scattering_mu, r.sizes.scattering_mu);
   // The searched p99 is the one the kept set measures on the search's own probes.
-  const RadianceProbes own = make_radiance_probes(p, scene_probe_views(p, 4000, 19));
+  const RadianceProbes own = make_radiance_probes(p, scene_probe_views(p, 3000, 19));
   EXPECT_DOUBLE_EQ(search_measure(*r.luts, own), r.p99);
   EXPECT_DOUBLE_EQ(single_scattering_error(*r.luts, own).p99, r.plain_p99);
   EXPECT_LE(r.plain_p99, r.p99);
@@ -89,7 +91,7 @@ void check_search(const AtmosphereParams& p, const SizeSearchResult& r, const Ra
     std::printf("  %s: %d x %d, %dx%dx%dx%d, %llu bytes: p99 %.4g\n", s.role.c_str(), s.sizes.transmittance_mu,
                 s.sizes.transmittance_r, s.sizes.scattering_nu, s.sizes.scattering_mu_s, s.sizes.scattering_mu,
                 s.sizes.scattering_r, (unsigned long long)s.bytes, s.p99);
-  std::printf("budget %.3g: sizes %d x %d, %dx%dx%dx%d, %llu bytes (given %llu); p99 %.4g (bound %.4g) on the search's %d probes, "
+  std::printf("budget %.3g: sizes %d x %d, %dx%dx%dx%d, %llu bytes (given %llu); p99 %.4g (worst part %.4g) on the search's %d probes, "
               "%.4g on %zu others; %d bakes, %.1f s\n",
               budget, r.sizes.transmittance_mu, r.sizes.transmittance_r, r.sizes.scattering_nu, r.sizes.scattering_mu_s,
               r.sizes.scattering_mu, r.sizes.scattering_r, (unsigned long long)r.bytes,
@@ -122,7 +124,7 @@ TEST(SizeSearch, KeepsAnAxisTheSceneCollapses) {
   EXPECT_EQ(r.sizes.scattering_r, p.luts.scattering_r);
   EXPECT_EQ(r.luts->scattering()->sizes().r, 1);
   for (const SizeSearchStep& s : r.steps) EXPECT_EQ(s.sizes.scattering_r, p.luts.scattering_r);
-  check_search(p, r, second_probe_set(p, 2000), options.max_error);
+  check_search(p, r, second_probe_set(p, 3000), options.max_error);
 }
 
 TEST(SizeSearch, AnUnreachableBudgetIsAnErrorWithTheBestP99) {
@@ -173,7 +175,7 @@ TEST(SizeSearch, DISABLED_PresetFigures) {
     try {
       const SizeSearchResult r = bake_to_error_budget(p, options);
       std::printf("%s (search %.1f s)\n", item.c_str(), seconds_since(t0));
-      check_search(p, r, second_probe_set(p, 4000), options.max_error);
+      check_search(p, r, second_probe_set(p, 3000), options.max_error);
     } catch (const Error& e) {
       std::printf("%s: %s\n", item.c_str(), e.what());
     }

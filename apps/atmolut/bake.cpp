@@ -22,16 +22,17 @@ void print_search(const SizeSearchResult& r, std::ostream& out) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "size search for max_error %.3g %%: optical depth %d x %d (mu, r), scattering %dx%dx%dx%d (nu, mu_s, "
-                "mu, r); %.1f MB (the given sizes: %.1f MB); single-scattering radiance p99 %.3g %% on %d probe views; "
-                "%d bakes in %.1f s\n",
+                "mu, r); %.1f MB (the given sizes: %.1f MB); single-scattering radiance p99 %.3g %% (worst part %.3g %%) on %d "
+                "probe views; %d bakes in %.1f s\n",
                 100.0 * r.max_error, z.transmittance_mu, z.transmittance_r, z.scattering_nu, z.scattering_mu_s,
-                z.scattering_mu, z.scattering_r, double(r.bytes) / 1e6, double(r.default_bytes) / 1e6, 100.0 * r.p99, r.probe_views,
+                z.scattering_mu, z.scattering_r, double(r.bytes) / 1e6, double(r.default_bytes) / 1e6, 100.0 * r.plain_p99,
+                100.0 * r.p99, r.probe_views,
                 r.bakes, r.seconds);
   out << line;
   int k = 0;
   for (const SizeSearchStep& step : r.steps) {
     const LutSizes& t = step.sizes;
-    std::snprintf(line, sizeof line, "  bake %d (%s): %d x %d, %dx%dx%dx%d, %.1f MB: p99 %.3g %%\n", ++k,
+    std::snprintf(line, sizeof line, "  bake %d (%s): %d x %d, %dx%dx%dx%d, %.1f MB: p99 worst part %.3g %%\n", ++k,
                   step.role.c_str(), t.transmittance_mu, t.transmittance_r, t.scattering_nu, t.scattering_mu_s,
                   t.scattering_mu, t.scattering_r, double(step.bytes) / 1e6, 100.0 * step.p99);
     out << line;
@@ -53,7 +54,7 @@ void run_bake(const AtmosphereParams& given, const BakeCommandOptions& options, 
     SizeSearchResult r = bake_to_error_budget(params, search);
     print_search(r, out);
     params = r.luts->params();
-    report.size_search = {r.max_error, r.p99, r.probe_views, r.bakes, r.seconds, r.bytes, r.default_bytes};
+    report.size_search = {r.max_error, r.plain_p99, r.p99, r.probe_views, r.bakes, r.seconds, r.bytes, r.default_bytes};
     baked = std::move(r.luts);
   } else {
     baked = bake(params, BakeOptions{options.threads, options.progress});

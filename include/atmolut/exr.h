@@ -27,7 +27,8 @@ inline constexpr int kFileFormatVersion = 2;
 // recorded in the manifest's "size_search"; max_error 0: the sizes were given, no search.
 struct SizeSearchReport {
   double max_error = 0.0;
-  double radiance_p99 = 0.0;  // single-scattering radiance p99 of the set on the search's probes
+  double radiance_p99 = 0.0;        // single-scattering radiance p99 of the set on the search's probes
+  double radiance_p99_worst_part = 0.0;  // the search's measure, <= max_error (search_measure, size_search.h)
   int probe_views = 0;
   int bakes = 0;              // every bake of the search, the final one included
   double seconds = 0.0;       // the search's wall time, the final bake included

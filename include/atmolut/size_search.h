@@ -14,11 +14,12 @@
 
 namespace atmolut {
 
-// `count` probe views inside the declared scene: scattering_test_views' mix (random, near the
+// `count` probe views that reach the air, inside the declared scene: scattering_test_views' mix
+// (random, near the
 // horizon, twilight) with cameras drawn inside params.scene's altitude range and suns down to its
 // lowest; every other view cut short at a random fraction of its length (those take the direct
-// integration, which reads the optical-depth table). Views whose ray misses the air are
-// left out (their error is 0 by construction).
+// integration, which reads the optical-depth table). Views whose ray misses the air are left out
+// (their error is 0 by construction) and more are drawn (seeds seed + 1, ...) in their place.
 std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int count, std::uint64_t seed);
 
 // A fixed probe set with its converged single-scattering reference, computed once.
@@ -32,16 +33,14 @@ RadianceProbes make_radiance_probes(const AtmosphereParams& params, const std::v
                                     int threads = 0);
 // radiance_error per probe of luts.radiance_along(segment, /*include_multiple=*/false), summarized.
 ErrorSummary single_scattering_error(const LutSet& luts, const RadianceProbes& probes, int threads = 0);
-// The search's measure: the larger, over the whole rays and over the cut segments, of that p99's
-// 95 % upper confidence bound (an order statistic a little above the p99: with 1500 probes the
-// 8th largest error, not the 15th). Where both parts have at most 1 % of their errors above a
-// value, so has any mix of them: the budget then holds for probe sets that cut more or fewer
-// rays; the bound makes it hold for another draw of the probes, not only for this one.
+// The search's measure: the larger of that p99 over the whole rays and over the cut segments.
+// Where both parts have at most 1 % of their errors above a value, so has any mix of them: the
+// budget then holds for probe sets that cut more or fewer rays than these.
 double search_measure(const LutSet& luts, const RadianceProbes& probes, int threads = 0);
 
 struct SizeSearchOptions {
   double max_error = 0.005;  // the budget on the p99
-  int probe_views = 4000;      // drawn; those whose ray misses the air are left out
+  int probe_views = 3000;      // that reach the air
   std::uint64_t seed = 19;
   BakeOptions bake;          // threads and progress of every bake
 };
@@ -59,8 +58,8 @@ struct SizeSearchResult {
   LutSizes sizes;
   double max_error = 0.0;
   double p99 = 0.0;            // search_measure of `luts` on the probes (<= max_error)
-  double plain_p99 = 0.0;      // single_scattering_error's p99 of `luts` on the probes
-  int probe_views = 0;         // probes that reach the air
+  double plain_p99 = 0.0;      // single_scattering_error's p99 of `luts` over all the probes
+  int probe_views = 0;
   int bakes = 0;               // every bake of the search, the final one included
   double seconds = 0.0;        // the whole search's wall time
   std::uint64_t bytes = 0, default_bytes = 0;
