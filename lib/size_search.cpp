@@ -254,16 +254,16 @@ std::optional<LutSizes> solve_sizes(const ErrorModel& m, const AtmosphereParams&
   return best;
 }
 
-// The largest sizes within the limits (and 1 GiB): what the model predicts at best.
-double best_predicted(const ErrorModel& m, const AtmosphereParams& params) {
-  double best = m.floor;
-  for (double scale = 1.0; scale > 1e-3; scale *= 0.9) {
-    LutSizes s = params.luts;
-    for (const Axis& a : m.axes) s.*a.field = std::max(a.lo, int(a.hi * scale) / a.step * a.step);
-    hold_texture_width(s);
-    if (set_bytes(params, s) <= kMaxSetBytes) return m.predict(s);
+// The lowest p99 the model reaches within the limits (and 1 GiB): the lowest target that
+// solve_sizes meets, by bisection in log between the floor and `reachable` (a p99 it meets).
+double best_predicted(const ErrorModel& m, const AtmosphereParams& params, double reachable) {
+  double lo = std::max(m.floor, 1e-12), hi = reachable;
+  if (!solve_sizes(m, params, hi)) return hi;
+  for (int i = 0; i < 30 && hi / lo > 1.001; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (solve_sizes(m, params, mid) ? hi : lo) = mid;
   }
-  return best;
+  return hi;
 }
 
 class Search {
@@ -318,60 +318,94 @@ SizeSearchResult Search::run() {
   const LutSizes base = params_.luts;
   result_.default_bytes = set_bytes(params_, base);
 
-  // The defaults, then one bake per axis with that axis alone moved by kProbeFactor: the change
-  // in the p99 gives the axis's c (e_i - e_0 = c (1/m^2 - 1/n^2)).
+  // The defaults, then one bake per probe group with its axes alone moved by kProbeFactor: the
+  // change in the p99 gives the axes' c (e_g - e_0 = sum_i c_i (1/m_i^2 - 1/n_i^2)). The optical
+  // depth's two axes share one bake (a few percent of the bytes, and little of the error), each
+  // then given an equal part of the change at the given sizes (c_i = q n_i^2); that leaves three
+  // candidates within the 9 bakes.
   ErrorModel model;
   model.axes = searched_axes(params_);
   const double e0 = measure(base, false, "defaults");
   double explained = 0.0;
-  for (Axis& a : model.axes) {
-    const int n = base.*a.field;
-    int m = int(std::lround(n / kProbeFactor / a.step)) * a.step;
-    if (m < a.lo || m == n) m = std::min(a.hi, int(std::ceil(n * kProbeFactor / a.step)) * a.step);
+  for (size_t first = 0; first < model.axes.size();) {
+    const size_t end = model.axes[first].optical_depth ? 2 : first + 1;
     LutSizes probe = base;
-    probe.*a.field = m;
-    const double e = measure(probe, false, std::string("probe ") + a.name);
-    const double dn = 1.0 / (double(m) * m) - 1.0 / (double(n) * n);
-    a.c = std::max(0.0, (e - e0) / dn);
-    // The h^2 model is trusted between the sizes measured and above them, never below the
-    // coarsest: an axis of few texels (nu 4 -> 2) leaves the asymptotic range, where the error
-    // grows faster than it predicts.
-    a.floor_texels = std::min(m, n);
-    explained += a.c / (double(n) * n);
+    std::string role = "probe";
+    std::vector<int> moved;
+    for (size_t i = first; i < end; ++i) {
+      Axis& a = model.axes[i];
+      const int n = base.*a.field;
+      int m = int(std::lround(n / kProbeFactor / a.step)) * a.step;
+      if (m < a.lo || m == n) m = std::min(a.hi, int(std::ceil(n * kProbeFactor / a.step)) * a.step);
+      probe.*a.field = m;
+      moved.push_back(m);
+      role += std::string(" ") + a.name;
+      // The h^2 model is trusted between the sizes measured and above them, never below the
+      // coarsest: an axis of few texels (nu 4 -> 2) leaves the asymptotic range, where the
+      // error grows faster than it predicts.
+      a.floor_texels = std::min(m, n);
+    }
+    const double e = measure(probe, false, role);
+    double weight = 0.0;
+    for (size_t i = first; i < end; ++i) {
+      const double n = base.*model.axes[i].field, m = moved[i - first];
+      weight += n * n / (m * m) - 1.0;
+    }
+    const double q = std::max(0.0, (e - e0) / weight);
+    for (size_t i = first; i < end; ++i) {
+      const double n = base.*model.axes[i].field;
+      model.axes[i].c = q * n * n;
+      explained += q;
+    }
+    first = end;
   }
   // What the axes do not explain at the defaults (the direct integration's own error, the
   // p99 not being a sum) is a floor no size removes.
   model.floor = std::max(0.0, e0 - explained);
 
+  // Candidates, in the scene's own mode. The model's prediction P and the p99 measured e of the
+  // candidates so far map an aim onto the model's target: one candidate scales it (e / P), two
+  // or more fit log e = a + b log P through the last two (the model is off by more at large
+  // sizes than at small: the p99 is not a sum).
   const double budget = options_.max_error;
+  std::vector<std::pair<double, double>> tried;  // (P, e)
+  auto model_target = [&](double aim) {
+    if (tried.empty()) return aim;
+    const auto [p1, e1] = tried.back();
+    double target = aim * p1 / e1;
+    if (tried.size() >= 2) {
+      const auto [p0, e0_] = tried[tried.size() - 2];
+      const double slope = std::log(e1 / e0_) / std::log(p1 / p0);
+      if (std::isfinite(slope) && slope > 0.2 && slope < 5.0) target = p1 * std::pow(aim / e1, 1.0 / slope);
+    }
+    return target;
+  };
   std::optional<LutSet> kept;
   double kept_p99 = 0.0;
   LutSizes kept_sizes;
-  double correction = 1.0;  // measured / modelled p99 of the last candidate
-  for (int attempt = 0; result_.bakes < kMaxBakes; ++attempt) {
-    const double aim = (attempt == 0 || kept ? kFirstAim : kRetryAim) * budget;
-    ErrorModel scaled = model;
-    scaled.floor *= correction;
-    for (Axis& a : scaled.axes) a.c *= correction;
-    const std::optional<LutSizes> sizes = solve_sizes(scaled, params_, aim);
+  while (result_.bakes < kMaxBakes) {
+    const double aim = (tried.empty() || kept ? kFirstAim : kRetryAim) * budget;
+    const std::optional<LutSizes> sizes = solve_sizes(model, params_, model_target(aim));
     if (!sizes) {
       if (kept) break;
+      const double ratio = tried.empty() ? 1.0 : tried.back().second / tried.back().first;
       char why[200];
-      std::snprintf(why, sizeof why, "the error model (x %.2f from the last candidate) predicts at best %s within "
+      std::snprintf(why, sizeof why, "the error model (x %.2f from the candidates measured) predicts at best %s within "
                                      "the texture limits and 1 GiB",
-                    correction, percent(best_predicted(scaled, params_)).c_str());
+                    ratio, percent(ratio * best_predicted(model, params_, e0)).c_str());
       fail_unreachable(why);
     }
-    if (kept && set_bytes(params_, *sizes) >= set_bytes(params_, kept_sizes)) break;
+    const std::uint64_t bytes = set_bytes(params_, *sizes);
+    if (kept && bytes >= set_bytes(params_, kept_sizes)) break;
+    bool seen = false;
+    for (const SizeSearchStep& s : result_.steps) seen = seen || (s.role == "candidate" && set_bytes(params_, s.sizes) == bytes);
+    if (seen) break;
     std::optional<LutSet> luts;
     const double p99 = measure(*sizes, true, "candidate", &luts);
-    correction = p99 / std::max(model.predict(*sizes), 1e-300);
+    tried.emplace_back(model.predict(*sizes), std::max(p99, 1e-300));
     if (p99 <= budget) {
       kept = std::move(luts), kept_p99 = p99, kept_sizes = *sizes;
-      // Well inside the budget: one more, smaller candidate is worth a bake.
-      if (p99 > 0.8 * budget) break;
-    } else if (kept) {
-      break;  // the smaller one missed: keep the one that met it
+      if (p99 > 0.8 * budget) break;  // close enough: a smaller one would likely miss
     }
   }
   if (!kept) fail_unreachable("no candidate met it within " + std::to_string(kMaxBakes) + " bakes");

@@ -80,7 +80,12 @@ void check_search(const AtmosphereParams& p, const SizeSearchResult& r, const Ra
   EXPECT_EQ(baked.scattering_mu, r.sizes.scattering_mu);
   EXPECT_EQ(baked.scattering_mu_s, r.sizes.scattering_mu_s);
   EXPECT_EQ(r.luts->record().multiple_scattering, p.scene.multiple_scattering);
-  EXPECT_EQ(r.steps.back().sizes.scattering_mu, r.sizes.scattering_mu);
+  // The kept set is a candidate's (the last, or the one before a smaller one that missed).
+  bool found = false;
+  for (const SizeSearchStep& s : r.steps)
+    found = found || (s.role == "candidate" && s.p99 == r.p99 && s.sizes.scattering_mu == r.sizes.scattering_mu &&
+                      s.sizes.transmittance_r == r.sizes.transmittance_r && s.p99 <= budget);
+  EXPECT_TRUE(found);
   // The searched p99 is the one the kept set measures on the search's own probes.
   const RadianceProbes own = make_radiance_probes(p, scene_probe_views(p, 3000, 19));
   EXPECT_DOUBLE_EQ(search_measure(*r.luts, own), r.p99);
