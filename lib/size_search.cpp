@@ -385,7 +385,13 @@ SizeSearchResult Search::run() {
   LutSizes kept_sizes;
   while (result_.bakes < kMaxBakes) {
     const double aim = (tried.empty() || kept ? kFirstAim : kRetryAim) * budget;
-    const std::optional<LutSizes> sizes = solve_sizes(model, params_, model_target(aim));
+    std::optional<LutSizes> sizes = solve_sizes(model, params_, model_target(aim));
+    if (!sizes && tried.empty() && model.floor > 0.0) {
+      // The floor is an estimate (the p99 of a sum is less than the sum of the p99s, so part of
+      // it may be the model's): below it, one candidate without it tells.
+      model.floor = 0.0;
+      sizes = solve_sizes(model, params_, model_target(aim));
+    }
     if (!sizes) {
       if (kept) break;
       const double ratio = tried.empty() ? 1.0 : tried.back().second / tried.back().first;

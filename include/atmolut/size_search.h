@@ -67,8 +67,8 @@ struct SizeSearchResult {
 };
 
 // Searches the sizes of params.luts' optical-depth (mu, r) and scattering (nu, mu_s, mu, r) axes
-// and bakes the set: at most 9 bakes, probes and candidates single scattering only, the final
-// one in the scene's own mode. Axes the scene collapses (one camera altitude: r = 1) stay as they
+// and bakes the set: at most 9 bakes, the probes single scattering only, the candidates in the
+// scene's own mode (the one kept is the set returned). Axes the scene collapses (one camera altitude: r = 1) stay as they
 // are; the others stay within validate()'s ranges and GL 4.1's texture limits (nu x mu_s, mu and
 // r <= 2048; the optical depth's <= 16384). Throws Error with the best p99 measured and its
 // sizes when the budget cannot be met.
