@@ -15,11 +15,11 @@
 namespace atmolut {
 
 // `count` probe views that reach the air, inside the declared scene: scattering_test_views' mix
-// (random, near the
-// horizon, twilight) with cameras drawn inside params.scene's altitude range and suns down to its
-// lowest; every other view cut short at a random fraction of its length (those take the direct
-// integration, which reads the optical-depth table). Views whose ray misses the air are left out
-// (their error is 0 by construction) and more are drawn (seeds seed + 1, ...) in their place.
+// (random, near the horizon, twilight) with cameras drawn inside params.scene's altitude range
+// and suns down to its lowest; every other view cut short at a random fraction of its length
+// (those take the direct integration, which reads the optical-depth table). Views whose ray
+// misses the air are left out (their error is 0 by construction) and more are drawn (seeds
+// seed + 1, ...) in their place.
 std::vector<ViewAngles> scene_probe_views(const AtmosphereParams& params, int count, std::uint64_t seed);
 
 // A fixed probe set with its converged single-scattering reference, computed once.
@@ -40,7 +40,7 @@ double search_measure(const LutSet& luts, const RadianceProbes& probes, int thre
 
 struct SizeSearchOptions {
   double max_error = 0.005;  // the budget on the p99
-  int probe_views = 3000;      // that reach the air
+  int probe_views = 3000;    // that reach the air
   std::uint64_t seed = 19;
   BakeOptions bake;          // threads and progress of every bake
 };
@@ -68,9 +68,10 @@ struct SizeSearchResult {
 
 // Searches the sizes of params.luts' optical-depth (mu, r) and scattering (nu, mu_s, mu, r) axes
 // and bakes the set: at most 9 bakes, the probes single scattering only, the candidates in the
-// scene's own mode (the one kept is the set returned). Axes the scene collapses (one camera altitude: r = 1) stay as they
-// are; the others stay within validate()'s ranges and GL 4.1's texture limits (nu x mu_s, mu and
-// r <= 2048; the optical depth's <= 16384). Throws Error with the best p99 measured and its
+// scene's own mode (the one kept is the set returned). Axes the scene collapses (one camera
+// altitude: r = 1) stay as they are; the others stay within validate()'s ranges and GL 4.1's
+// texture limits (nu x mu_s, mu and r <= 2048; the optical depth's <= 16384). Throws Error with
+// the best p99 measured and its
 // sizes when the budget cannot be met.
 SizeSearchResult bake_to_error_budget(const AtmosphereParams& params, const SizeSearchOptions& options);
 
