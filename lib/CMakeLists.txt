@@ -5,7 +5,7 @@ add_library(atmolut
   geometry.cpp physics.cpp params.cpp quadrature.cpp ray_partition.cpp parallel.cpp parametrization.cpp
   optical_depth_lut.cpp scattering_lut.cpp half_float.cpp phase_kernels.cpp atmosphere.cpp evaluation.cpp lut_set.cpp
   bake_grid.cpp transfer_sums.cpp bake_scattering.cpp bake_transfer.cpp orders_density.cpp bake_orders.cpp
-  bake_irradiance.cpp bake.cpp shader_data.cpp views.cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
+  bake_irradiance.cpp bake.cpp shader_data.cpp views.cpp files.cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_library(atmolut::atmolut ALIAS atmolut)
 # The shared GLSL embedded as strings (shader_sources()), regenerated when a file changes.
 list(TRANSFORM ATMOLUT_GLSL_FILES PREPEND ${PROJECT_SOURCE_DIR}/shaders/atmolut/ OUTPUT_VARIABLE atmolut_glsl_paths)

@@ -419,7 +419,7 @@ json read_manifest_json(const std::string& path) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) fail(path, "not found (not a folder written by atmolut bake?)");
-  if (!fs::is_regular_file(st)) fail(path, "is not a file");
+  require_regular_file(path, "a manifest");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

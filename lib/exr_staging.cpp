@@ -14,6 +14,7 @@
 #include <process.h>
 #else
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 #endif
 
@@ -160,6 +161,27 @@ void check_lut_set_folder(const std::string& dir) {
                                               : p.string() + " is not a folder: the set's folder cannot be created");
 #ifndef _WIN32
   if (access(p.c_str(), W_OK | X_OK) != 0) fail(dir, p.string() + " is not writable");
+#endif
+}
+
+LutSetFolderLock::LutSetFolderLock(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir), ec);
+  if (!fs::is_directory(fs::path(dir), ec)) fail(dir, "cannot create the folder" + (ec ? ": " + ec.message() : ""));
+#ifndef _WIN32
+  fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) fail(dir, "cannot open the folder to lock it");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    fail(dir, "another bake is writing this folder now (its lock is held); wait for it or bake elsewhere");
+  }
+#endif
+}
+
+LutSetFolderLock::~LutSetFolderLock() {
+#ifndef _WIN32
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the lock
 #endif
 }
 

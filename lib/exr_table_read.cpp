@@ -34,12 +34,7 @@ std::string axes_form(const std::vector<std::string>& names) {
 constexpr ScatteringQuantity kAllQuantities[] = {ScatteringQuantity::rayleigh, ScatteringQuantity::mie,
                                                  ScatteringQuantity::multiple, ScatteringQuantity::multiple_mie};
 
-void check_exists(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) fail(path, "file not found");
-  if (fs::is_directory(st)) fail(path, "is a folder, not an EXR file");
-}
+void check_exists(const std::string& path) { require_regular_file(path, "an EXR file"); }
 
 // The atmolut attributes and layout of a header; throws "not an atmolut file" without them.
 LutFileInfo info_from_header(const Imf::Header& header, const std::string& path) {

@@ -364,6 +364,7 @@ AtmosphereParams params_from_json(std::string_view json_text) {
 }
 
 AtmosphereParams load_params_file(const std::string& path) {
+  require_regular_file(path, "a configuration file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open configuration file");
   std::stringstream ss;

@@ -6,7 +6,8 @@ include(GoogleTest)
 add_executable(atmolut_unit_tests test_params.cpp test_geometry.cpp test_reference.cpp test_query.cpp
   test_exr.cpp test_in_scatter_exr.cpp test_half.cpp test_parametrization.cpp test_optical_depth_lut.cpp
   test_fast_exp.cpp test_phase_moments.cpp test_transfer_source.cpp test_transfer_table.cpp test_sky_pass.cpp
-  test_views.cpp test_display.cpp test_compare.cpp test_render_options.cpp test_bench.cpp)
+  test_views.cpp test_display.cpp test_compare.cpp test_render_options.cpp test_bench.cpp
+  test_hard_inputs.cpp)
 target_link_libraries(atmolut_unit_tests PRIVATE atmolut::atmolut atmolut::reference atmolut::exr atmolut_cli OpenEXR::OpenEXR nlohmann_json::nlohmann_json GTest::gtest_main atmolut_warnings)
 gtest_discover_tests(atmolut_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

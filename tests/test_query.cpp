@@ -94,6 +94,38 @@ TEST(Query, MalformedInputNamesTheLine) {
   expect_error(h + "0,90,45,0\n\n0,90,45,0\n1,2\n", {"line 5"});
 }
 
+// What spreadsheets and other systems write: a UTF-8 byte order mark, a quoted header, "\r\n"
+// or a lone "\r" at the line ends. Each reads as the plain file does.
+TEST(Query, ByteOrderMarkQuotesAndLineEndsAreRead) {
+  const std::string plain = "altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,85,80,0\n0,60,80,0\n";
+  const std::string expected = run(plain, options());
+  auto rows_of = [](const std::string& out) { return out.substr(out.find('\n')); };  // the header is echoed as given
+  for (const std::string& variant :
+       {"\xEF\xBB\xBF" + plain,
+        std::string("\"altitude_m\",\"view_zenith_deg\",\"sun_zenith_deg\",\"azimuth_deg\"\n0,85,80,0\n0,60,80,0\n"),
+        std::string("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\r\n0,85,80,0\r\n0,60,80,0\r\n"),
+        std::string("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\r0,85,80,0\r0,60,80,0\r")}) {
+    const std::string got = run(variant, options());
+    EXPECT_EQ(rows_of(got), rows_of(expected)) << variant;
+  }
+}
+
+// A huge bad field is named by its start and its length, not echoed whole.
+TEST(Query, AHugeBadFieldIsNotEchoedWhole) {
+  const std::string field(2000000, '9');
+  std::istringstream in("altitude_m,view_zenith_deg,sun_zenith_deg,azimuth_deg\n0,85,80," + field + "x\n");
+  std::ostringstream out, err;
+  try {
+    cli::run_query(in, out, err, options());
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_LT(m.size(), 200u);
+    EXPECT_NE(m.find("2000001 bytes"), std::string::npos) << m;
+    EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+  }
+}
+
 TEST(Query, OptionErrors) {
   cli::QueryOptions o = options();
   EXPECT_THROW(cli::parse_sample_counts("0"), Error);

@@ -43,6 +43,7 @@ void print_search(const SizeSearchResult& r, std::ostream& out) {
 
 void run_bake(const AtmosphereParams& given, const BakeCommandOptions& options, std::ostream& out) {
   check_lut_set_folder(options.out_dir);  // before the bake's seconds, not after them
+  const LutSetFolderLock lock(options.out_dir);  // a second bake into the folder fails at once
   const auto t0 = std::chrono::steady_clock::now();
   AtmosphereParams params = given;
   if (options.max_error > 0.0) params.scene.max_error = options.max_error;

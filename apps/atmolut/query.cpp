@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <istream>
+#include <iterator>
 #include <memory>
 #include <numbers>
 #include <ostream>
@@ -96,13 +97,37 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
+// A field in double quotes (as spreadsheets write headers) is read without them.
+std::string unquote(std::string field) {
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') field = trim(field.substr(1, field.size() - 2));
+  return field;
+}
+
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
   std::istringstream ss(line);
-  while (std::getline(ss, field, ',')) fields.push_back(trim(field));
+  while (std::getline(ss, field, ',')) fields.push_back(unquote(trim(field)));
   if (!line.empty() && line.back() == ',') fields.push_back("");
   return fields;
+}
+
+// The whole input with "\r\n" and a lone "\r" (old Mac files) read as "\n", and a UTF-8 byte
+// order mark (spreadsheets write one) dropped.
+std::string read_normalized(std::istream& in) {
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r') {
+      out.push_back('\n');
+      if (i + 1 < text.size() && text[i + 1] == '\n') ++i;
+    } else {
+      out.push_back(text[i]);
+    }
+  }
+  return out;
 }
 
 struct Row {
@@ -122,8 +147,8 @@ double parse_number(const std::string& text, const std::string& column, size_t l
   } catch (const std::exception&) {
     used = 0;
   }
-  if (text.empty() || used != text.size()) line_error(line, column + ": not a number: \"" + text + "\"");
-  if (!std::isfinite(v)) line_error(line, column + ": must be finite, got \"" + text + "\"");
+  if (text.empty() || used != text.size()) line_error(line, column + ": not a number: " + quote_for_message(text));
+  if (!std::isfinite(v)) line_error(line, column + ": must be finite, got " + quote_for_message(text));
   return v;
 }
 
@@ -134,8 +159,9 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
     throw Error("--scattering multiple: seed and raymarch are single scattering only; use lut or reference");
 
   // ---- parse everything first: a malformed row must leave stdout empty
+  std::istringstream text_in(read_normalized(in));
   std::string header_line;
-  if (!std::getline(in, header_line)) line_error(1, "empty input: expected a CSV header");
+  if (!std::getline(text_in, header_line)) line_error(1, "empty input: expected a CSV header");
   const std::vector<std::string> header = split_csv(header_line);
   auto column = [&](const char* name, bool required) -> int {
     int found = -1;
@@ -144,7 +170,8 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
         if (found >= 0) line_error(1, std::string("column ") + name + " appears twice");
         found = static_cast<int>(i);
       }
-    if (required && found < 0) line_error(1, std::string("missing column ") + name);
+    if (required && found < 0)
+      line_error(1, std::string("missing column ") + name + " (the header: " + quote_for_message(header_line) + ")");
     return found;
   };
   const int c_alt = column("altitude_m", true), c_view = column("view_zenith_deg", true),
@@ -152,7 +179,7 @@ void run_query(std::istream& in, std::ostream& out, std::ostream& err, const Que
             c_dist = column("distance_m", false);
   std::vector<Row> rows;
   std::string line;
-  for (size_t n = 2; std::getline(in, line); ++n) {
+  for (size_t n = 2; std::getline(text_in, line); ++n) {
     if (trim(line).empty()) continue;
     Row row;
     row.fields = split_csv(line);

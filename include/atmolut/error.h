@@ -17,4 +17,13 @@ class Cancelled : public Error {
   Cancelled() : Error("bake cancelled by the progress callback") {}
 };
 
+// Throws Error "PATH: not found" or "PATH: is a folder / a FIFO, device or socket, not a FILE_KIND"
+// unless `path` names a regular file (after symlinks): reading a FIFO would block, a device
+// never end.
+void require_regular_file(const std::string& path, const std::string& file_kind);
+
+// `text` for a message: whole when short, else its first 40 characters and its length, so that
+// a 200 MB field is not echoed whole.
+std::string quote_for_message(const std::string& text);
+
 }  // namespace atmolut

@@ -106,6 +106,21 @@ SunAngleTable read_sun_angle_exr(const std::string& path, const AtmosphereParams
 // or it can be created (its nearest existing ancestor is a writable folder). Throws Error
 // naming the path and what is wrong.
 void check_lut_set_folder(const std::string& dir);
+// An exclusive lock on a set's folder (flock on the folder itself: the kernel releases it when
+// the process dies) for a bake that will write it: a second bake into the same folder fails at
+// once with Error instead of both writing. Creates the folder if missing. POSIX only (a no-op
+// elsewhere).
+class LutSetFolderLock {
+ public:
+  explicit LutSetFolderLock(const std::string& dir);
+  ~LutSetFolderLock();
+  LutSetFolderLock(const LutSetFolderLock&) = delete;
+  LutSetFolderLock& operator=(const LutSetFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // Writes every LUT of the set and manifest.json into `dir` (created if missing). Table files of
 // earlier bakes that this set does not hold are removed once the new manifest is in place.
 void write_lut_set(const LutSet& luts, const std::string& dir, const BakeReport& report = {});
