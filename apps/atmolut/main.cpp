@@ -61,6 +61,16 @@ ProgressCallback stderr_progress() {
 
 }  // namespace
 
+// Worker threads: 0 (all cores) to 4096; more would only fail to start.
+const CLI::Range kThreadRange(0, 4096);
+// A seed is a non-negative integer as written (CLI11 would wrap "-1" round to 2^64 - 1).
+const CLI::Validator kSeedText(
+    [](const std::string& text) {
+      const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+      return digits ? std::string() : std::string("expected a non-negative integer, got \"" + text + "\"");
+    },
+    "UINT64");
+
 int main(int argc, char** argv) {
   CLI::App app{"atmolut: precomputed atmosphere lookup tables"};
   app.require_subcommand(1);
@@ -71,8 +81,9 @@ int main(int argc, char** argv) {
   auto* bake_cmd = app.add_subcommand("bake", "bake the LUTs and write them with manifest.json");
   bake_src.add_to(bake_cmd);
   bake_cmd->add_option("--out", bake_out, "output folder")->required();
-  bake_cmd->add_option("--threads", bake_threads, "worker threads (0 = all cores)");
-  bake_cmd->add_option("--check-rays", bake_check_rays, "rays of the error self-check (0 = none)");
+  bake_cmd->add_option("--threads", bake_threads, "worker threads (0 = all cores)")->check(kThreadRange);
+  bake_cmd->add_option("--check-rays", bake_check_rays, "rays of the error self-check (0 = none)")
+      ->check(CLI::Range(0, 10000000));
   bake_cmd->add_option("--max-error", bake_max_error,
                        "size the tables to this single-scattering radiance p99, e.g. 0.5% or 0.005 (overrides "
                        "scene.max_error; docs/accuracy.md)");
@@ -88,8 +99,9 @@ int main(int argc, char** argv) {
   query_cmd->add_option("--samples", samples,
                         "N_in[,N_od] for raymarch and seed (default 30,20); for reference with --scattering "
                         "multiple, Monte Carlo paths per row (default 16384)");
-  query_cmd->add_option("--seed", query_seed, "seed of the Monte Carlo paths (reference, multiple; default 1)");
-  query_cmd->add_option("--threads", query_threads, "worker threads (0 = all cores)");
+  query_cmd->add_option("--seed", query_seed, "seed of the Monte Carlo paths (reference, multiple; default 1)")
+      ->check(kSeedText);
+  query_cmd->add_option("--threads", query_threads, "worker threads (0 = all cores)")->check(kThreadRange);
   query_cmd->add_option("--gl-format", gl_format, "texture format for glsl: float32 (default) | float16");
 
   std::string info_path;
@@ -118,9 +130,9 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--samples", render.samples,
                          "N_in[,N_od] for seed and raymarch (default 30,20); Monte Carlo paths a pixel for reference "
                          "with --scattering multiple (default 4096)");
-  render_cmd->add_option("--seed", render.seed, "seed of the Monte Carlo paths (default 1)");
+  render_cmd->add_option("--seed", render.seed, "seed of the Monte Carlo paths (default 1)")->check(kSeedText);
   render_cmd->add_option("--exposure", render.exposure, "exposure of a PNG: auto (default) or a number");
-  render_cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)");
+  render_cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)")->check(kThreadRange);
 
   cli::BenchOptions bench;
   std::string bench_viewer;
