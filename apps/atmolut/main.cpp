@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
@@ -66,8 +67,9 @@ const CLI::Range kThreadRange(0, 4096);
 // A seed is a non-negative integer as written (CLI11 would wrap "-1" round to 2^64 - 1).
 const CLI::Validator kSeedText(
     [](const std::string& text) {
-      const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
-      return digits ? std::string() : std::string("expected a non-negative integer, got \"" + text + "\"");
+      return cli::parse_integer(text, 0, std::numeric_limits<std::uint64_t>::max())
+                 ? std::string()
+                 : std::string("expected a non-negative integer of at most 19 digits, got \"" + text + "\"");
     },
     "UINT64");
 

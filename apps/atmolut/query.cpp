@@ -55,18 +55,30 @@ CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith
   return out;
 }
 
+std::optional<std::uint64_t> parse_integer(const std::string& text, std::uint64_t lo, std::uint64_t hi) {
+  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  const std::uint64_t n = std::stoull(text);  // at most 19 digits: no overflow
+  if (n < lo || n > hi) return std::nullopt;
+  return n;
+}
+
+std::optional<double> parse_finite(const std::string& text) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 SeedSamples parse_sample_counts(const std::string& text) {
   auto parse_count = [&](const std::string& s) {
-    size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || n < 1 || n > 1000000)
-      throw Error("--samples: expected N_in or N_in,N_od with counts from 1 to 1000000, got \"" + text + "\"");
-    return n;
+    const auto n = parse_integer(s, 1, 1000000);
+    if (!n) throw Error("--samples: expected N_in or N_in,N_od with counts from 1 to 1000000, got \"" + text + "\"");
+    return static_cast<int>(*n);
   };
   SeedSamples samples;
   const size_t comma = text.find(',');
@@ -76,16 +88,9 @@ SeedSamples parse_sample_counts(const std::string& text) {
 }
 
 std::uint64_t parse_path_count(const std::string& text) {
-  size_t used = 0;
-  unsigned long long n = 0;
-  try {
-    n = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || text[0] == '-' || text[0] == '+' || n < 1 || n > 1000000000ull)
-    throw Error("--samples: expected a Monte Carlo path count from 1 to 1000000000, got \"" + text + "\"");
-  return n;
+  const auto n = parse_integer(text, 1, 1000000000);
+  if (!n) throw Error("--samples: expected a Monte Carlo path count from 1 to 1000000000, got \"" + text + "\"");
+  return *n;
 }
 
 namespace {

@@ -40,6 +40,12 @@ struct CameraRay {
 CameraRay camera_ray(double bottom_radius, double altitude_m, double view_zenith_rad, double sun_zenith_rad,
                      double azimuth_rad, double max_distance_m);
 
+// The whole text as an integer in [lo, hi], written as digits only (no sign, no space, no
+// exponent); nullopt otherwise. The options' one integer parser.
+std::optional<std::uint64_t> parse_integer(const std::string& text, std::uint64_t lo, std::uint64_t hi);
+// The whole text as a finite number; nullopt otherwise.
+std::optional<double> parse_finite(const std::string& text);
+
 // Parses "N_in" or "N_in,N_od" (each 1 to 1000000; N_od defaults to 20); throws Error naming --samples.
 SeedSamples parse_sample_counts(const std::string& text);
 // Parses a Monte Carlo path count, 1 to 1e9; throws Error naming --samples.

@@ -41,23 +41,17 @@ double finite_in(const char* option, double value, double lo, double hi) {
 }  // namespace
 
 glm::dvec3 parse_vector(const char* option, const std::string& text) {
+  const std::string message = std::string(option) + ": expected three finite numbers X,Y,Z, got \"" + text + "\"";
   glm::dvec3 v(0.0);
   std::istringstream in(text);
   std::string part;
   int n = 0;
   while (std::getline(in, part, ',')) {
-    size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (n >= 3 || used == 0 || used != part.size() || !std::isfinite(x))
-      throw Error(std::string(option) + ": expected three finite numbers X,Y,Z, got \"" + text + "\"");
-    v[n++] = x;
+    const auto x = parse_finite(part);
+    if (n >= 3 || !x) throw Error(message);
+    v[n++] = *x;
   }
-  if (n != 3) throw Error(std::string(option) + ": expected three finite numbers X,Y,Z, got \"" + text + "\"");
+  if (n != 3 || (!text.empty() && text.back() == ',')) throw Error(message);
   return v;
 }
 
@@ -67,15 +61,9 @@ namespace {
 std::pair<int, int> parse_size(const std::string& text) {
   const std::string message = "--size: expected WxH or N, each from 1 to 8192 pixels, got \"" + text + "\"";
   auto side = [&](const std::string& s) {
-    size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || s[0] == '-' || s[0] == '+' || n < 1 || n > 8192) throw Error(message);
-    return n;
+    const auto n = parse_integer(s, 1, 8192);
+    if (!n) throw Error(message);
+    return static_cast<int>(*n);
   };
   const size_t x = text.find_first_of("xX");
   if (x == std::string::npos) return {side(text), side(text)};
@@ -177,16 +165,10 @@ void run_render(const AtmosphereParams& params_in, const std::optional<std::stri
   }
   std::optional<double> exposure;
   if (o.exposure != "auto") {
-    size_t used = 0;
-    double e = 0.0;
-    try {
-      e = std::stod(o.exposure, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != o.exposure.size() || !(std::isfinite(e) && e > 0.0 && e <= 1e12))
+    const auto e = parse_finite(o.exposure);
+    if (!e || !(*e > 0.0 && *e <= 1e12))
       throw Error("--exposure: expected auto or a number above 0 and at most 1e12, got \"" + o.exposure + "\"");
-    exposure = e;
+    exposure = *e;
   }
   if (o.sun_zenith_deg) finite_in("--sun-zenith-deg", *o.sun_zenith_deg, 0.0, 180.0);
   if (o.sun_azimuth_deg) finite_in("--sun-azimuth-deg", *o.sun_azimuth_deg, -360.0, 360.0);
